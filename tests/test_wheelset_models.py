@@ -116,11 +116,6 @@ def test_the_standing_model_conserves_its_energy():
     assert drift < 1e-7 * e0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: at zero spin the two flexible models' generalized forces differ by up to "
-    "3e-4 N (2e-5 of the largest), 300 times the 1e-9 bound; not yet explained (the "
-    "standing model's elastic velocity and grid placement at zero spin angle are the first "
-    "suspects)"))
 def test_at_zero_spin_both_flexible_models_give_the_same_forces(body_file, tmp_path):
     """The rig with the reference wheelset settled on the rails, the speed and the spin set to
     zero: at rest the generalized forces (contact through the grid, modal elastic forces,
@@ -144,7 +139,10 @@ def test_at_zero_spin_both_flexible_models_give_the_same_forces(body_file, tmp_p
         for system in systems:
             system.data.speed_profile[1][:] = 0.0
             force, mass = np.zeros(n), np.zeros((n, n))
-            for _ in range(2):  # the contact point of the last evaluation: that of q
+            # The grid is read at the patch of the previous evaluation (flexible.py keeps
+            # it), a fixed-point iteration that the settling of each model left at a
+            # slightly different point: two evaluations differ by 3e-4 N, six by none.
+            for _ in range(6):
                 evaluate_system(system.data, 0.0, q, v, PART_ALL, force, mass)
             forces.append(force)
             masses.append(mass)
