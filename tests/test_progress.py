@@ -76,3 +76,26 @@ def test_the_compile_is_announced_with_the_kernels_compiled(tmp_path, monkeypatc
     time.sleep(1.5)
     bar.started(0.1)
     assert f"about {record['seconds']} s): 1 of about 3 kernels" in stream.getvalue()
+
+
+def test_study_progress_reads_the_workers_progress_files(tmp_path):
+    """A study's line on its runs in progress comes from the files its workers write
+    (solver.dynamics.progress.ProgressFile), which are gone once a run ends."""
+    from solver.dynamics.progress import ProgressFile
+    from solver.study.run import RunProgress as StudyProgress, progress_path
+
+    results = {name: tmp_path / f"{name}.h5" for name in ("a", "b", "c")}
+    first, second = (ProgressFile(progress_path(results[n]), 12.0, interval_s=0.0) for n in "ab")
+    first.starting()
+    second.started(0.5)
+    second.update(6.0, 0.5)
+    stream = io.StringIO()
+    study = StudyProgress(stream, interval_s=0.0)  # no watcher thread: lines on demand
+    study.started(0, 3, results)
+    line = study.in_progress()
+    assert "a starting" in line and "b 50 % (6.0 of 12 s)" in line and "0/3 done" in line
+    assert "min left" in line
+    second.done()
+    assert not progress_path(results["b"]).exists()
+    study.ended("b", {"status": "completed", "wall_s": 1.0})
+    assert "b " not in study.in_progress() and "1/3 done" in study.in_progress()

@@ -133,6 +133,7 @@ def test_killed_study_resumes_only_what_is_missing(local_study, body_file):
     after = os.stat(out / first["results"])
     assert (after.st_ino, after.st_mtime_ns) == (before.st_ino, before.st_mtime_ns)
     assert not list((out / "runs").glob("*.partial"))
+    assert not list((out / "runs").glob("*.progress"))  # the workers' progress files
     # and once more: nothing to do
     again = subprocess.run(study_command(out, body_file), capture_output=True, text=True)
     assert again.returncode == 0 and "running 0" in again.stderr
@@ -208,6 +209,13 @@ def test_report_files(report):
         [pytest.approx(200 / 1.44, rel=1e-6), pytest.approx(350 / 1.44, rel=1e-6)]
     assert [f["id"] for f in record["findings"]] == [f[0] for f in FINDINGS]
     assert "| F1 |" in (out / "report" / "report.md").read_text()
+    # the short wave drives the rigid wheelset at its passing frequency v / (3.6 l), an
+    # analytic value: the highest peak of its vertical force lies within a Welch bin of it
+    for row in record["short_wave_spectra"]:
+        rigid = row["models"]["rigid"]
+        assert abs(rigid["peaks_hz"][0] - row["excitation_hz"][0]) <= rigid["bin_hz"]
+        assert set(row["models"]) == set(MODELS.split(","))
+    assert "## Short wave: peaks" in (out / "report" / "report.md").read_text()
 
 
 def _signal(path, key, t0, t1, wheel="1L"):

@@ -148,3 +148,57 @@ class RunProgress:
         if self.terminal:
             self.stream.write("\n")
             self.stream.flush()
+
+
+class ProgressFile:
+    """Progress of a run written to a small JSON file instead of a terminal: a study runs its
+    runs in other processes (or on other machines), and its own progress lines read these.
+
+    The file, rewritten (atomically) at most every ``interval_s``, holds {"t_s", "total_s",
+    "fraction", "stage"} with stage "starting" (set-up, settling and the first output
+    interval, with any compile) or "running"; it is removed when the run ends. Same methods
+    as RunProgress, so `solver.dynamics.run.run_case` takes either.
+    """
+
+    def __init__(self, path, total_s, interval_s=2.0):
+        self.path, self.total, self.interval = Path(path), total_s, interval_s
+        self.last = -1e9
+
+    def _write(self, t, fraction, stage):
+        temporary = self.path.with_name(self.path.name + ".tmp")
+        temporary.write_text(json.dumps({"t_s": t, "total_s": self.total,
+                                         "fraction": fraction, "stage": stage}))
+        os.replace(temporary, self.path)
+
+    def starting(self):
+        self._write(0.0, 0.0, "starting")
+
+    def stop_watching(self):
+        pass
+
+    def started(self, t):
+        self._write(t, t / self.total if self.total else 0.0, "running")
+
+    def update(self, t, fraction, force=False):
+        now = wallclock.perf_counter()
+        if force or now - self.last >= self.interval:
+            self.last = now
+            self._write(t, fraction, "running")
+
+    def done(self):
+        self.path.unlink(missing_ok=True)
+
+
+def read_progress_file(path) -> dict | None:
+    """The contents of a ProgressFile, None when it is missing or being replaced."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def progress_reporter(progress, total_s):
+    """The progress object of a run: ``progress`` True or False for a RunProgress on
+    stderr (shown or not), else ``progress`` itself (a RunProgress or ProgressFile)."""
+    return RunProgress(total_s, progress) if isinstance(progress, bool) else progress
+

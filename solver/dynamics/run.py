@@ -18,7 +18,7 @@ from solver.dynamics.case import RunCase
 from solver.dynamics.flexible import load_flexible_wheelset
 from solver.dynamics.integrators import (METHODS, STEP_NEWTON_FAILED, STEP_SINGULAR,
                                          STEP_STOPPED, GeneralizedAlpha)
-from solver.dynamics.progress import RunProgress
+from solver.dynamics.progress import progress_reporter
 from solver.dynamics.statics import settle_modes, settle_wheelsets
 from solver.dynamics.system import (EVENT_NAMES, EVENT_UNCONVERGED, S_NEXT_SAMPLE,
                                     S_SAMPLE_INTERVAL, evaluate_system, record_contact,
@@ -263,9 +263,10 @@ def rail_coordinates(system: VehicleSystem):
 def execute(prepared: PreparedRun, out_path, progress=False, given_case=None) -> RunOutcome:
     """Integrate the prepared run, writing the results to ``out_path`` as it goes.
 
-    progress: show it on stderr (True, or a RunProgress already watching the start-up). An
-    interruption (KeyboardInterrupt: Ctrl-C, or SIGTERM under `solve run`) ends the run with
-    the status "failed: interrupted" and the results so far, like any other failure.
+    progress: True or False (the bar on stderr or none), or a progress object (RunProgress,
+    ProgressFile; `progress_reporter`). An interruption (KeyboardInterrupt: Ctrl-C, or
+    SIGTERM under `solve run`) ends the run with the status "failed: interrupted" and the
+    results so far, like any other failure.
     """
     case, system, integ = prepared.case, prepared.system, prepared.integrator
     data = system.data
@@ -274,8 +275,7 @@ def execute(prepared: PreparedRun, out_path, progress=False, given_case=None) ->
                           prepared.irregularity_table, prepared.irregularity_description,
                           flexible=case.wheelset.model != "rigid",
                           rail_coordinates=rail_coordinates(system))
-    bar = (progress if isinstance(progress, RunProgress)
-           else RunProgress(case.case.duration_s, progress))
+    bar = progress_reporter(progress, case.case.duration_s)
     start = flushed = wallclock.perf_counter()
     status, message = "completed", ""
     samples = data.samples
@@ -361,9 +361,12 @@ def execute(prepared: PreparedRun, out_path, progress=False, given_case=None) ->
 
 
 def run_case(loaded, out_path, progress=False) -> RunOutcome:
-    """Prepare and run a loaded case (solver.case.load_case of `RunCase`)."""
+    """Prepare and run a loaded case (solver.case.load_case of `RunCase`).
+
+    progress: True for the bar on stderr, False for none, or an object with RunProgress's
+    methods (e.g. solver.dynamics.progress.ProgressFile)."""
     given = resolved_case_dict(loaded)
-    bar = RunProgress(loaded.value.case.duration_s, progress)
+    bar = progress_reporter(progress, loaded.value.case.duration_s)
     bar.starting()
     try:
         prepared = prepare_run(loaded.value)

@@ -311,6 +311,32 @@ def _whirl(cases) -> tuple[dict, object]:
     return marks, body_campbell(bodies[0], np.arange(0.0, 401.0, 25.0))
 
 
+def short_wave_spectra(cases) -> list[dict]:
+    """Per short-wave case (its first realisation): the excitation frequency, the flexible
+    wheelset's at-rest mode and whirl frequencies at its speed, and per model the peaks of
+    the vertical force's Welch spectrum (paper Fig. 17), so that which model shows a peak
+    at the at-rest bending frequency is read from numbers (docs/wheelset-models.md)."""
+    rows = []
+    for case in _first_realisations(cases, "short-wave"):
+        spectra = case.comparison.wheels[0].spectra
+        flexible = [r for r in case.comparison.runs if r.wheelset_model != "rigid"]
+        body = (flexible[0].results.case["resolved"]["wheelset"].get("body")
+                if flexible else None)
+        at_rest = []
+        if body and Path(body).is_file():
+            from flexwheelset.body import read_body
+
+            at_rest = [float(f) for f in read_body(body).frequencies_hz]
+        whirl = next((whirl_marks(r) for r in flexible if r.wheelset_model == "flexible"), [])
+        rows.append({
+            "case": case.case, "speed_kmh": case.speed_kmh,
+            "excitation_hz": spectra[0].excitation_hz if spectra else [],
+            "at_rest_hz": at_rest, "whirl_hz": dict(whirl),
+            "models": {s.label: {"bin_hz": s.bin_hz, "peaks_hz": s.peaks_hz,
+                                 "peaks_psd_n2_per_hz": s.peaks_psd} for s in spectra}})
+    return rows
+
+
 def write_figures(cases, directory: Path) -> list[Path]:
     """The paper's figures for the cases the study has; the paths written."""
     import matplotlib
@@ -373,6 +399,19 @@ def _markdown(record: dict) -> str:
                   f"{r['frequency_hz']:.2f} | {'' if r['paper_hz'] is None else r['paper_hz']} |"
                   for r in record["table4"]]
         lines.append("")
+    if record["short_wave_spectra"]:
+        lines += ["## Short wave: peaks of the vertical force spectrum (Fig. 17)", "",
+                  "Peaks by height, Hz; at rest, the flexible body's modes: "
+                  + ", ".join(f"{f:.1f}" for f in record["short_wave_spectra"][0]["at_rest_hz"])
+                  + " Hz.", "",
+                  "| case | v (km/h) | excitation (Hz) | model | peaks (Hz) |",
+                  "|---|---|---|---|---|"]
+        for row in record["short_wave_spectra"]:
+            for model, spectrum in row["models"].items():
+                lines.append(f"| {row['case']} | {row['speed_kmh']:g} | "
+                             + ", ".join(f"{f:.2f}" for f in row["excitation_hz"]) + f" | {model} | "
+                             + ", ".join(f"{f:.1f}" for f in spectrum["peaks_hz"]) + " |")
+        lines.append("")
     lines += ["## Cases", ""]
     for table in record["cases"]:
         lines += [f"### {table['case']} ({table['family']}, {table['speed_kmh']:g} km/h"
@@ -418,7 +457,8 @@ def study_report(directory, output=None, wheel="1L", window=None) -> dict:
                    f"{window[0]} .. {window[1]} s"),
         "windows_s": {f"{c.case}" + ("" if c.seed is None else f"-seed{c.seed}"):
                       list(c.comparison.window) for c in cases},
-        "findings": findings, "table4": table4(cases), "cases": tables,
+        "findings": findings, "table4": table4(cases),
+        "short_wave_spectra": short_wave_spectra(cases), "cases": tables,
         "figures": [str(f) for f in figures], "notes": notes})
     write_text(output / "report.json", json.dumps(record, indent=1) + "\n")
     write_text(output / "report.md", _markdown(record))

@@ -21,6 +21,7 @@ from contextlib import closing
 from multiprocessing import get_context
 from pathlib import Path
 
+from solver.dynamics.progress import ProgressFile, read_progress_file
 from solver.study.index import already_done, read_index, write_index
 
 
@@ -39,8 +40,10 @@ def execute_run(task: dict) -> dict:
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
         loaded = load_case(task["case_file"], RunCase, task["overrides"])
-        outcome = run_case(loaded, partial, progress=False)
+        outcome = run_case(loaded, partial,
+                           progress=ProgressFile(progress_path(final), loaded.value.case.duration_s))
     except Exception as exc:  # recorded in the index, the study goes on
+        progress_path(final).unlink(missing_ok=True)
         return {"status": f"failed: {type(exc).__name__}", "message": str(exc),
                 "wall_s": wallclock.perf_counter() - start, "t_end_s": None}
     os.replace(partial, final)
@@ -49,33 +52,87 @@ def execute_run(task: dict) -> dict:
             "real_time_factor": outcome.real_time_factor}
 
 
+def progress_path(results) -> Path:
+    """The ProgressFile of the run whose results file is ``results`` (beside it)."""
+    results = Path(results)
+    return results.with_name(results.name + ".progress")
+
+
 class RunProgress:
-    """Progress over the runs of a study: one line per run that ends, with a bar of the runs
-    done and the time elapsed (lines, not redraws, so a log file reads the same)."""
+    """Progress over the runs of a study, in lines (not redraws, so a log file reads the
+    same): one per run that ends, with a bar of the runs done and the time elapsed, and
+    every ``interval_s`` one on the runs in progress (their workers' ProgressFile) with an
+    estimate of the time left."""
 
     WIDTH = 30
 
-    def __init__(self, stream=None):
+    def __init__(self, stream=None, interval_s=30.0):
         self.total, self.done, self.failed = 0, 0, 0
         self.stream = stream or sys.stderr
         self.start = wallclock.perf_counter()
+        self.interval = interval_s
+        self.running: dict[str, Path] = {}
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._ticker = None
 
-    def started(self, kept: int, total: int) -> None:
-        """``total`` runs to do after ``kept`` found done."""
+    def started(self, kept: int, total: int, results: dict | None = None) -> None:
+        """``total`` runs to do after ``kept`` found done; ``results``: name -> results path
+        of each run to do, whose progress files are watched."""
         self.total = total
-        self.stream.write(f"{kept} run(s) already done; running {total}\n")
-        self.stream.flush()
+        self._line(f"{kept} run(s) already done; running {total}")
+        self.running = {name: progress_path(path) for name, path in (results or {}).items()}
+        if self.running and self.interval > 0:
+            self._ticker = threading.Thread(target=self._watch, daemon=True)
+            self._ticker.start()
 
     def ended(self, name: str, outcome: dict) -> None:
         self.done += 1
         self.failed += not outcome["status"].startswith(("completed", "stopped"))
+        self.running.pop(name, None)
         filled = self.WIDTH * self.done // max(self.total, 1)
-        elapsed = wallclock.perf_counter() - self.start
         failed = f", {self.failed} failed" if self.failed else ""
-        self.stream.write(f"[{'#' * filled:<{self.WIDTH}}] {self.done}/{self.total} runs"
-                          f"{failed}, {elapsed:.0f} s: {name} {outcome['status']} in "
-                          f"{outcome['wall_s']:.1f} s\n")
-        self.stream.flush()
+        self._line(f"[{'#' * filled:<{self.WIDTH}}] {self.done}/{self.total} runs{failed}, "
+                   f"{self._elapsed():.0f} s: {name} {outcome['status']} in "
+                   f"{outcome['wall_s']:.1f} s")
+
+    def close(self) -> None:
+        """Stop the line on the runs in progress."""
+        self._stop.set()
+        if self._ticker is not None:
+            self._ticker.join()
+
+    def in_progress(self) -> str | None:
+        """The line on the runs in progress, None when no worker has reported yet."""
+        shown, work = [], float(self.done)
+        for name, path in list(self.running.items()):
+            state = read_progress_file(path)
+            if state is None:
+                continue
+            work += state["fraction"]
+            shown.append(f"{name} {state['stage']}" if state["stage"] == "starting" else
+                         f"{name} {100 * state['fraction']:.0f} % "
+                         f"({state['t_s']:.1f} of {state['total_s']:g} s)")
+        if not shown:
+            return None
+        elapsed = self._elapsed()
+        left = (f", about {elapsed * (self.total - work) / work / 60:.0f} min left"
+                if work > 0.05 else "")
+        return f"running {', '.join(shown)}; {self.done}/{self.total} done{left}"
+
+    def _watch(self):
+        while not self._stop.wait(self.interval):
+            line = self.in_progress()
+            if line is not None:
+                self._line(line)
+
+    def _elapsed(self) -> float:
+        return wallclock.perf_counter() - self.start
+
+    def _line(self, text: str) -> None:
+        with self._lock:
+            self.stream.write(text + "\n")
+            self.stream.flush()
 
 
 def _entry(planned, outcome: dict | None) -> dict:
@@ -161,7 +218,8 @@ def run_study(planned, directory, jobs=None, scheduler=None, progress=None, stud
     index = {"study": study or {}, "runs": list(entries.values())}
     write_index(directory, index)
     if progress is not None:
-        progress.started(len(planned) - len(tasks), len(tasks))
+        progress.started(len(planned) - len(tasks), len(tasks),
+                         {name: task["results"] for name, task in tasks.items()})
     if not tasks:
         return index
     by_name = {run.name: run for run in planned}
@@ -186,6 +244,8 @@ def run_study(planned, directory, jobs=None, scheduler=None, progress=None, stud
         write_index(directory, index)
         raise
     finally:
+        if progress is not None:
+            progress.close()
         if main_thread:
             signal.signal(signal.SIGTERM, old_handler)
     return index
