@@ -328,13 +328,42 @@ def short_wave_spectra(cases) -> list[dict]:
 
             at_rest = [float(f) for f in read_body(body).frequencies_hz]
         whirl = next((whirl_marks(r) for r in flexible if r.wheelset_model == "flexible"), [])
+        modes = _distinct(at_rest)
         rows.append({
             "case": case.case, "speed_kmh": case.speed_kmh,
             "excitation_hz": spectra[0].excitation_hz if spectra else [],
             "at_rest_hz": at_rest, "whirl_hz": dict(whirl),
+            "band_half_width_hz": MODE_BAND_HZ,
             "models": {s.label: {"bin_hz": s.bin_hz, "peaks_hz": s.peaks_hz,
-                                 "peaks_psd_n2_per_hz": s.peaks_psd} for s in spectra}})
+                                 "peaks_psd_n2_per_hz": s.peaks_psd,
+                                 "power_near_at_rest_n2": [_band_power(s, f) for f in modes]}
+                       for s in spectra},
+            "at_rest_distinct_hz": modes})
     return rows
+
+
+#: Half width (Hz) of the band about an at-rest mode frequency whose spectral power the
+#: report gives: wider than the whirl split of the bending pairs at 200 km/h (about 15 Hz
+#: for the 1st bending of the reference wheelset), so read the power of the nonrotating
+#: model near f0 against the rotating model's, whose whirls leave the band at speed.
+MODE_BAND_HZ = 10.0
+
+
+def _distinct(frequencies, within=0.5) -> list:
+    """The frequencies with the members of each bending pair (within ``within`` Hz) once."""
+    kept = []
+    for f in sorted(frequencies):
+        if not kept or f - kept[-1] > within:
+            kept.append(f)
+    return kept
+
+
+def _band_power(spectrum, centre) -> float:
+    """Power (N^2) of a SpectrumRun within MODE_BAND_HZ of ``centre``: the PSD integrated
+    by the trapezoidal rule over the bins in the band."""
+    inside = np.abs(spectrum.frequency_hz - centre) <= MODE_BAND_HZ
+    return float(np.trapz(spectrum.psd[inside], spectrum.frequency_hz[inside])) \
+        if np.count_nonzero(inside) > 1 else math.nan
 
 
 def write_figures(cases, directory: Path) -> list[Path]:
@@ -411,6 +440,16 @@ def _markdown(record: dict) -> str:
                 lines.append(f"| {row['case']} | {row['speed_kmh']:g} | "
                              + ", ".join(f"{f:.2f}" for f in row["excitation_hz"]) + f" | {model} | "
                              + ", ".join(f"{f:.1f}" for f in spectrum["peaks_hz"]) + " |")
+        first = record["short_wave_spectra"][0]
+        lines += ["", f"Power of the vertical force within {first['band_half_width_hz']:g} Hz "
+                  "of each at-rest mode frequency, N^2:", "",
+                  "| case | model | " + " | ".join(f"{f:.1f} Hz" for f in
+                                                   first["at_rest_distinct_hz"]) + " |",
+                  "|---|---|" + "---|" * len(first["at_rest_distinct_hz"])]
+        for row in record["short_wave_spectra"]:
+            for model, spectrum in row["models"].items():
+                lines.append(f"| {row['case']} | {model} | " + " | ".join(
+                    f"{v:.3g}" for v in spectrum["power_near_at_rest_n2"]) + " |")
         lines.append("")
     lines += ["## Cases", ""]
     for table in record["cases"]:
