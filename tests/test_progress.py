@@ -94,7 +94,9 @@ def test_study_progress_reads_the_workers_progress_files(tmp_path):
     study.started(0, 3, results)
     line = study.in_progress()
     assert "a starting" in line and "b 50 % (6.0 of 12 s)" in line and "0/3 done" in line
-    assert "min left" in line
+    assert "min left" not in line  # no rate yet: the first line sets where it is taken from
+    second.update(9.0, 0.75)
+    assert "min left" in study.in_progress()
     second.done()
     assert not progress_path(results["b"]).exists()
     study.ended("b", {"status": "completed", "wall_s": 1.0})

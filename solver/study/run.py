@@ -75,6 +75,7 @@ class RunProgress:
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._ticker = None
+        self._rate_from = None  # (time, runs' worth of work done) of the first line
 
     def started(self, kept: int, total: int, results: dict | None = None) -> None:
         """``total`` runs to do after ``kept`` found done; ``results``: name -> results path
@@ -115,9 +116,14 @@ class RunProgress:
                          f"({state['t_s']:.1f} of {state['total_s']:g} s)")
         if not shown:
             return None
-        elapsed = self._elapsed()
-        left = (f", about {elapsed * (self.total - work) / work / 60:.0f} min left"
-                if work > 0.05 else "")
+        # the rate from the first line with work done on: the start-up (a compile) is not
+        # what the remaining runs take
+        now = wallclock.perf_counter()
+        if self._rate_from is None:
+            self._rate_from = (now, work)
+        since, work_then = self._rate_from
+        left = (f", about {(now - since) * (self.total - work) / (work - work_then) / 60:.0f} "
+                "min left" if work - work_then > 0.02 else "")
         return f"running {', '.join(shown)}; {self.done}/{self.total} done{left}"
 
     def _watch(self):
