@@ -87,3 +87,26 @@ def test_large_amplitude_pendulum_period(method):
     if method == "generalized-alpha":
         # the Jacobian is kept while Newton converges: far fewer updates than steps
         assert solver.stats.jacobian_updates < solver.stats.steps / 10
+
+
+def test_lu_solves_a_block_sparse_matrix_like_numpy():
+    """The dense LU (common.lu_factor / lu_solve, which skip the exact zeros of the factors)
+    against LAPACK (numpy.linalg.solve) on a vehicle-like matrix: diagonal blocks of 6
+    coupled only through a few off-block entries, most entries exactly zero, and a pivot
+    that needs a row exchange. Tolerance 1e-12 relative: the condition number is about 1e3,
+    round-off 1e-16."""
+    from solver.dynamics.integrators.common import lu_factor, lu_solve
+
+    rng = np.random.default_rng(5)
+    n, size = 24, 6
+    a = np.zeros((n, n))
+    for start in range(0, n, size):
+        a[start:start + size, start:start + size] = rng.normal(size=(size, size)) + 8 * np.eye(size)
+    a[2, 14], a[14, 2], a[20, 7] = 1.5, -0.7, 2.0  # couplings between blocks
+    a[[0, 1]] = a[[1, 0]]  # a small pivot on the diagonal: partial pivoting exchanges rows
+    b = rng.normal(size=n)
+    lu, pivots, x = a.copy(), np.zeros(n, dtype=np.int64), b.copy()
+    assert lu_factor(lu, pivots)
+    assert np.count_nonzero(lu) < n * n / 2  # the factors keep most zeros
+    lu_solve(lu, pivots, x)
+    assert x == pytest.approx(np.linalg.solve(a, b), rel=1e-12, abs=1e-14)

@@ -31,8 +31,9 @@ from flexwheelset.profiles._rail_frame import crossing, inclined_gauge_point
 # gauge corner at most about 20 mm below the top of the rail.
 RAIL_CONTACT_DEPTH = 0.035  # m
 
-# Columns of a wheel table row.
-W_RADIUS, W_SLOPE, W_YW = 0, 1, 2
+# Columns of a wheel table row; W_NORMAL_SCALE is normal_scale(slope) of the row.
+W_RADIUS, W_SLOPE, W_YW, W_NORMAL_SCALE = 0, 1, 2, 3
+N_WHEEL_COLUMNS = 4
 # Columns of a rail table row.
 R_Z, R_SLOPE, R_CURVATURE, R_YR = 0, 1, 2, 3
 
@@ -59,8 +60,9 @@ class PlacedWheel:
     """A wheel as radius over the axle coordinate Y (wheelset frame, left wheel at +Y).
 
     y0, dy : first axle coordinate and spacing of the uniform grid, m.
-    table : float64[n, 3] with columns W_RADIUS (m), W_SLOPE (dr/dY), W_YW (lateral
-        coordinate on the wheel profile, m).
+    table : float64[n, N_WHEEL_COLUMNS] with columns W_RADIUS (m), W_SLOPE (dr/dY), W_YW
+        (lateral coordinate on the wheel profile, m), W_NORMAL_SCALE (``normal_scale`` of the
+        slope).
     centre_y : axle coordinate of the tape circle, m (the wheel's reference point).
     nominal_radius : tape-circle radius, m.
     """
@@ -246,11 +248,12 @@ def place_wheel(profile, layout, side, nominal_radius, flange_back_offset, spaci
     y_wheel = profile.y[0] + spacing * np.arange(n)
     if side == 1:
         y_wheel = y_wheel[::-1]
-    table = np.empty((n, 3))
+    table = np.empty((n, N_WHEEL_COLUMNS))
     table[:, W_RADIUS] = nominal_radius + np.interp(y_wheel, profile.y, profile.z)
     slope = np.interp(y_wheel, profile.y, profile.dz)
     table[:, W_SLOPE] = slope if side == 0 else -slope
     table[:, W_YW] = y_wheel
+    table[:, W_NORMAL_SCALE] = [normal_scale(g) for g in table[:, W_SLOPE]]
     axle_y = centre + y_wheel if side == 0 else -(centre + y_wheel)
     return PlacedWheel(y0=float(axle_y[0]), dy=spacing, table=table,
                        centre_y=centre if side == 0 else -centre, nominal_radius=nominal_radius)
@@ -334,6 +337,14 @@ def rail_height(rail, y0, dy, y):
 
 
 @njit(cache=True, inline="always")
+def normal_scale(slope):
+    """1 / |(.., -slope, ..)|: the length scale of the wheel's surface normal at a sample
+    of slope dr/dY (``candidate_point``); tabulated per sample, as the coarse scan evaluates
+    it at every sample it visits."""
+    return 1.0 / np.sqrt(1.0 + slope * slope)
+
+
+@njit(cache=True, inline="always")
 def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, kf):
     """Contact-candidate point of one wheel sample and its gap to the rail.
 
@@ -373,9 +384,15 @@ def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, r
     if k >= wheel.shape[0] - 1:
         k = wheel.shape[0] - 2
     u = kf - k
-    r = (1.0 - u) * wheel[k, W_RADIUS] + u * wheel[k + 1, W_RADIUS]
-    g = (1.0 - u) * wheel[k, W_SLOPE] + u * wheel[k + 1, W_SLOPE]
-    y_w = (1.0 - u) * wheel[k, W_YW] + u * wheel[k + 1, W_YW]
+    if u == 0.0:
+        # on a sample (the coarse scan, the walks): its own row, the normal's scale included
+        r, g, y_w = wheel[k, W_RADIUS], wheel[k, W_SLOPE], wheel[k, W_YW]
+        inv = wheel[k, W_NORMAL_SCALE]
+    else:
+        r = (1.0 - u) * wheel[k, W_RADIUS] + u * wheel[k + 1, W_RADIUS]
+        g = (1.0 - u) * wheel[k, W_SLOPE] + u * wheel[k + 1, W_SLOPE]
+        y_w = (1.0 - u) * wheel[k, W_YW] + u * wheel[k + 1, W_YW]
+        inv = normal_scale(g)
     axle_y = wheel_y0 + kf * wheel_dy - centre_y
     s = -g * frame[FR_K]
     if s > 1.0:
@@ -392,7 +409,6 @@ def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, r
     px = frame[FR_C + 0] + frame[FR_A + 0] * bx + frame[FR_A + 1] * by + frame[FR_A + 2] * bz
     py = frame[FR_C + 1] + a3 * bx + a4 * by + a5 * bz
     pz = frame[FR_C + 2] + a6 * bx + a7 * by + a8 * bz
-    inv = 1.0 / np.sqrt(1.0 + g * g)
     ny = -(a3 * sin_t - a4 * g - a5 * cos_t) * inv
     nz = -(a6 * sin_t - a7 * g - a8 * cos_t) * inv
     zr, _, on_rail = rail_height(rail, rail_y0, rail_dy, py - frame[FR_RAIL_DY])
@@ -572,21 +588,27 @@ def _refine_extremum(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, 
             k += int(round(0.5 * stride * sign * (coarse[j - 1] - coarse[j + 1]) / curv))
             k = min(max(k, 1), n - 2)
     g_k = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, float(k))
+    if k <= 0 or k >= n - 1:
+        return float(k), g_k
+    g_minus = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k - 1.0)
+    g_plus = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k + 1.0)
     # Walk to the extremum however far it is: a walk cut short ends on a slope, not at an
     # extremum, and a dimple of the coarse gaps then became a patch with the full overlap of
     # the slope (S1002 / 60E1 near 0.3 mm of shift); a walk into a neighbouring
-    # minimum ends as its duplicate.
+    # minimum ends as its duplicate. A step keeps the two gaps it already has.
     while True:
-        if k <= 0 or k >= n - 1:
-            return float(k), g_k
-        g_minus = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy,
-                       k - 1.0)
-        g_plus = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy,
-                      k + 1.0)
         if sign * g_minus < sign * g_k and sign * g_minus <= sign * g_plus:
-            k, g_k = k - 1, g_minus
+            k, g_plus, g_k = k - 1, g_k, g_minus
+            if k <= 0:
+                return float(k), g_k
+            g_minus = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy,
+                           k - 1.0)
         elif sign * g_plus < sign * g_k:
-            k, g_k = k + 1, g_plus
+            k, g_minus, g_k = k + 1, g_k, g_plus
+            if k >= n - 1:
+                return float(k), g_k
+            g_plus = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy,
+                          k + 1.0)
         else:
             break
     per_sample2 = 0.5 * sign * (g_minus - 2.0 * g_k + g_plus)

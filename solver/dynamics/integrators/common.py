@@ -60,15 +60,21 @@ def lu_solve(lu, pivots, b):
             tmp = b[k]
             b[k] = b[p]
             b[p] = tmp
+    # the factors of a vehicle's matrix are mostly zeros (bodies couple only through the
+    # suspension): skipping them leaves every sum as it is
     for i in range(n):
         s = b[i]
         for j in range(i):
-            s -= lu[i, j] * b[j]
+            lij = lu[i, j]
+            if lij != 0.0:
+                s -= lij * b[j]
         b[i] = s
     for i in range(n - 1, -1, -1):
         s = b[i]
         for j in range(i + 1, n):
-            s -= lu[i, j] * b[j]
+            uij = lu[i, j]
+            if uij != 0.0:
+                s -= uij * b[j]
         b[i] = s / lu[i, i]
 
 

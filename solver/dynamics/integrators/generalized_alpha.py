@@ -94,10 +94,16 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
             counters[2] += 1
         evaluate_problem(data, t_mid, q_mid, v_mid, PART_ALL, force, work_mass)
         # correction from the residual f - M a_{n+1-am} and the kept iteration matrix
+        a_mid = f1  # scratch until the next rebuild
+        for j in range(n):
+            a_mid[j] = (1.0 - am) * a_new[j] + am * a[j]
         for i in range(n):
             s = 0.0
             for j in range(n):
-                s += work_mass[i, j] * ((1.0 - am) * a_new[j] + am * a[j])
+                m = work_mass[i, j]
+                # the mass matrix is block-diagonal by body: its zeros would add nothing
+                if m != 0.0:
+                    s += m * a_mid[j]
             delta[i] = force[i] - s
         lu_solve(matrix, pivots, delta)
         size = 0.0
