@@ -90,8 +90,8 @@ def test_large_amplitude_pendulum_period(method):
 
 
 def test_lu_solves_a_block_sparse_matrix_like_numpy():
-    """The dense LU (common.lu_factor / lu_solve, which skip the exact zeros of the factors)
-    against LAPACK (numpy.linalg.solve) on a vehicle-like matrix: diagonal blocks of 6
+    """The dense LU (common.lu_factor, which skips zero multipliers, and lu_solve) against
+    LAPACK (numpy.linalg.solve) on a vehicle-like matrix: diagonal blocks of 6
     coupled only through a few off-block entries, most entries exactly zero, and a pivot
     that needs a row exchange. Tolerance 1e-12 relative: the condition number is about 1e3,
     round-off 1e-16."""

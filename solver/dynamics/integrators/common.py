@@ -60,21 +60,15 @@ def lu_solve(lu, pivots, b):
             tmp = b[k]
             b[k] = b[p]
             b[p] = tmp
-    # the factors of a vehicle's matrix are mostly zeros (bodies couple only through the
-    # suspension): skipping them leaves every sum as it is
     for i in range(n):
         s = b[i]
         for j in range(i):
-            lij = lu[i, j]
-            if lij != 0.0:
-                s -= lij * b[j]
+            s -= lu[i, j] * b[j]
         b[i] = s
     for i in range(n - 1, -1, -1):
         s = b[i]
         for j in range(i + 1, n):
-            uij = lu[i, j]
-            if uij != 0.0:
-                s -= uij * b[j]
+            s -= lu[i, j] * b[j]
         b[i] = s / lu[i, i]
 
 
