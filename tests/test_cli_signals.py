@@ -20,12 +20,18 @@ SOLVE = shutil.which("solve") or str(Path(sys.executable).parent / "solve")
 START_TIMEOUT_S = 900
 
 
+def _default_sigint():
+    # A shell starts background jobs with SIGINT ignored, and Python keeps an ignored SIGINT
+    # ignored: the run is given the default disposition a user's terminal gives it.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _started_run(out):
     """A `solve run` of a long rig case, returned once it reports simulated time."""
     process = subprocess.Popen([SOLVE, "run", str(KLINGEL), "-o", str(out),
                                 "--set", "case.duration_s=1000"],
                                stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-                               cwd=out.parent)
+                               cwd=out.parent, preexec_fn=_default_sigint)
     lines = []
     for line in process.stderr:
         lines.append(line)

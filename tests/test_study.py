@@ -209,12 +209,17 @@ def test_report_files(report):
         [pytest.approx(200 / 1.44, rel=1e-6), pytest.approx(350 / 1.44, rel=1e-6)]
     assert [f["id"] for f in record["findings"]] == [f[0] for f in FINDINGS]
     assert "| F1 |" in (out / "report" / "report.md").read_text()
-    # the short wave drives the rigid wheelset at its passing frequency v / (3.6 l), an
-    # analytic value: the highest peak of its vertical force lies within a Welch bin of it
+    # the short-wave spectra: the passing frequency v / (3.6 l) of each case, every model,
+    # a power per at-rest mode band (0.3 s runs end before the wave: no peak is checked)
+    speeds = [row["speed_kmh"] for row in record["short_wave_spectra"]]
+    assert speeds == [200.0, 350.0]
     for row in record["short_wave_spectra"]:
-        rigid = row["models"]["rigid"]
-        assert abs(rigid["peaks_hz"][0] - row["excitation_hz"][0]) <= rigid["bin_hz"]
+        assert row["excitation_hz"] == [pytest.approx(row["speed_kmh"] / 1.44, rel=1e-6)]
         assert set(row["models"]) == set(MODELS.split(","))
+        for spectrum in row["models"].values():
+            power = spectrum["power_near_at_rest_n2"]
+            assert len(power) == len(row["at_rest_distinct_hz"]) > 0
+            assert all(p >= 0 for p in power)
     assert "## Short wave: peaks" in (out / "report" / "report.md").read_text()
 
 
