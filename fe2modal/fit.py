@@ -25,10 +25,12 @@ from __future__ import annotations
 import csv
 import io
 import json
+import multiprocessing
 import os
 import re
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Callable
@@ -258,21 +260,19 @@ class LeastSquaresFit:
     history: list[dict] = field(default_factory=list)
 
 
-def forward_difference_jacobian(evaluate_scaled: Callable, s: np.ndarray, r: np.ndarray, step: float) -> np.ndarray:
+def forward_difference_jacobian(evaluate: Callable, s: np.ndarray, r: np.ndarray, step: float) -> np.ndarray:
     """dr/ds by forward differences of size `step` in the scaled parameters (0..1), each step
-    towards the interior so that it stays inside the bounds."""
-    jac = np.empty((len(r), len(s)))
-    for j in range(len(s)):
-        h = step if s[j] + step <= 1.0 else -step
-        trial = s.copy()
-        trial[j] += h
-        jac[:, j] = (evaluate_scaled(trial) - r) / h
-    return jac
+    towards the interior so that it stays inside the bounds; evaluate(points, kind) -> residuals
+    of all the trial points at once (they may be solved in parallel)."""
+    steps = np.where(s + step <= 1.0, step, -step)
+    trials = [s + h * np.eye(len(s))[j] for j, h in enumerate(steps)]
+    columns = [(r_j - r) / h for r_j, h in zip(evaluate(trials, "sensitivity"), steps)]
+    return np.column_stack(columns) if columns else np.empty((len(r), 0))
 
 
 def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper, step: float = 0.1,
                  max_iterations: int = 8, tolerance: float = 0.005, jacobian: np.ndarray | None = None,
-                 progress=print) -> LeastSquaresFit:
+                 progress=print, workers: Callable = map) -> LeastSquaresFit:
     """Bounded Gauss-Newton with a trust region and Broyden updates of the sensitivities.
 
     residual        x -> r (relative frequency errors); each call is one model solution
@@ -282,22 +282,26 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
     max_iterations  Gauss-Newton steps after the sensitivities
     tolerance       stop when every |r_k| is below this
     jacobian        dr/ds from an earlier fit to reuse (skips the finite differences)
+    workers         map-like callable, workers(residual, xs): how several residuals are
+                    evaluated (the finite differences); the built-in map, or an executor's
+                    map to solve them in parallel (as scipy.optimize's `workers`)
     """
     x0, lower, upper = (np.asarray(a, dtype=float) for a in (x0, lower, upper))
     span = upper - lower
     history: list[dict] = []
 
-    def evaluate_scaled(s, kind="sensitivity"):
-        x = lower + s * span
-        r = np.asarray(residual(x), dtype=float)
-        history.append({"kind": kind, "x": x.tolist(), "residuals": r.tolist()})
-        progress(f"  {kind}: x = [{', '.join(f'{v:.6g}' for v in x)}], residuals "
-                 f"[{', '.join(f'{v * 100:+.2f}' for v in r)}] %")
-        return r
+    def evaluate(scaled_points, kind):
+        xs = [lower + p * span for p in scaled_points]
+        rs = [np.asarray(r, dtype=float) for r in workers(residual, xs)]
+        for x, r in zip(xs, rs):
+            history.append({"kind": kind, "x": x.tolist(), "residuals": r.tolist()})
+            progress(f"  {kind}: x = [{', '.join(f'{v:.6g}' for v in x)}], residuals "
+                     f"[{', '.join(f'{v * 100:+.2f}' for v in r)}] %")
+        return rs
 
     s = (x0 - lower) / span
-    r = evaluate_scaled(s, "start")
-    jac = forward_difference_jacobian(evaluate_scaled, s, r, step) if jacobian is None else jacobian.copy()
+    (r,) = evaluate([s], "start")
+    jac = forward_difference_jacobian(evaluate, s, r, step) if jacobian is None else jacobian.copy()
     radius = 0.3  # trust region in scaled parameters
     for _ in range(max_iterations):
         if np.abs(r).max() <= tolerance:
@@ -306,7 +310,7 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
         ds = lsq_linear(jac, -r, bounds=(lo, hi)).x
         if np.linalg.norm(ds) < 1e-3:
             break  # the bounds or a stationary point stop the descent
-        r_new = evaluate_scaled(s + ds, "step")
+        (r_new,) = evaluate([s + ds], "step")
         jac += np.outer(r_new - r - jac @ ds, ds) / (ds @ ds)  # Broyden's rank-one update
         if np.linalg.norm(r_new) < np.linalg.norm(r):
             s, r, radius = s + ds, r_new, min(2.0 * radius, 0.5)
@@ -342,26 +346,41 @@ def solve_families(mesh, count: int, solver: str = "embedded", progress=print) -
     return wheelset_families(mode_families(mesh, modes))
 
 
-def wheelset_model(dimensions, brake_discs, profile: str, size: float, rim_size: float | None, count: int,
-                   solver: str = "embedded"):
-    """values -> (families, WheelsetMesh): mesh the wheelset with those dimensions and solve it."""
-    from fe2modal.mesh import build_wheelset
+@dataclass(frozen=True)
+class WheelsetModel:
+    """values -> (families, WheelsetMesh): the wheelset with those dimensions (name -> m, the
+    others from dimensions and brake_discs) meshed and solved. Picklable, so that `fe2modal fit
+    --jobs` can solve several in worker processes."""
 
-    def model(values: dict[str, float]):
-        dims, discs = apply_values(dimensions, brake_discs, values)
+    dimensions: object
+    brake_discs: object
+    profile: str
+    size: float
+    rim_size: float | None
+    count: int
+    solver: str = "embedded"
+
+    def __call__(self, values: dict[str, float]):
+        from fe2modal.mesh import build_wheelset
+
+        dims, discs = apply_values(self.dimensions, self.brake_discs, values)
         for attempt in range(MESH_ATTEMPTS):  # gmsh fails on a few geometries at a given size
             shrink = MESH_SHRINK ** attempt
             try:
-                wheelset = build_wheelset(dims, profile=profile, size=size * shrink,
-                                          rim_size=None if rim_size is None else rim_size * shrink,
+                wheelset = build_wheelset(dims, profile=self.profile, size=self.size * shrink,
+                                          rim_size=None if self.rim_size is None else self.rim_size * shrink,
                                           progress=lambda message: None, brake_discs=discs)
                 break
             except InputError as exc:
                 if "gmsh could not mesh" not in str(exc) or attempt == MESH_ATTEMPTS - 1:
                     raise
-        return solve_families(wheelset.mesh, count, solver), wheelset
+        return solve_families(wheelset.mesh, self.count, self.solver), wheelset
 
-    return model
+
+def solve_model(model_and_values):
+    """model(values) for (model, values): what the fit's worker processes are given."""
+    model, values = model_and_values
+    return model(values)
 
 
 def relative_residuals(families, targets, scale: np.ndarray | None = None, count: int | None = None) -> np.ndarray:
@@ -400,7 +419,7 @@ class WheelsetFit:
 def fit_wheelset(targets, parameters: list[Parameter], dimensions, brake_discs, profile: str = "S1002",
                  coarse=(0.2, 0.1), fine=(0.06, None), count: int = 20, solver: str = "embedded",
                  step: float = 0.1, max_iterations: int = 8, tolerance: float = 0.005, fine_passes: int = 2,
-                 fine_tolerance: float = 0.02, progress=print):
+                 fine_tolerance: float = 0.02, jobs: int = 1, progress=print):
     """Fit the parameters on the coarse mesh, check on the fine one, correct and refit if needed.
 
     targets     [(family, Hz)] in the order the model must reproduce
@@ -408,27 +427,54 @@ def fit_wheelset(targets, parameters: list[Parameter], dimensions, brake_discs, 
     coarse, fine  (size, rim_size) of the two meshes (fe2modal.mesh.build_wheelset)
     count       modes solved (rigid ones included); solver  of the fine check
     fine_passes   fine-mesh checks at most; fine_tolerance  max |f / t - 1| that ends them
+    jobs        worker processes solving the finite-difference models side by side
     Returns (WheelsetFit, the fine WheelsetMesh).
     """
+    if jobs <= 1:
+        return _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse, fine, count, solver,
+                             step, max_iterations, tolerance, fine_passes, fine_tolerance, map, progress)
+    # spawned, not forked: gmsh keeps global state that a forked child must not share
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse, fine, count, solver,
+                             step, max_iterations, tolerance, fine_passes, fine_tolerance, pool.map, progress)
+
+
+def _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse, fine, count, solver, step,
+                  max_iterations, tolerance, fine_passes, fine_tolerance, solve_map, progress):
+    """fit_wheelset with the map (built-in or a process pool's) that solves the coarse models."""
     start_time = time.perf_counter()
     names = [p.name for p in parameters]
     lower = np.array([p.lower for p in parameters])
     upper = np.array([p.upper for p in parameters])
-    coarse_model = wheelset_model(dimensions, brake_discs, profile, *coarse, count)
-    fine_model = wheelset_model(dimensions, brake_discs, profile, *fine, count, solver)
+    coarse_model = WheelsetModel(dimensions, brake_discs, profile, *coarse, count)
+    fine_model = WheelsetModel(dimensions, brake_discs, profile, *fine, count, solver)
     scale = np.ones(len(targets))  # f_fine / f_coarse, the discretisation correction
     last_coarse: dict = {}  # coarse solutions by x: a refit against corrected targets reuses them
 
+    def solve_coarse(xs):
+        """The coarse models at xs not solved yet, solved by solve_map (side by side)."""
+        missing = [x for x in xs if tuple(x) not in last_coarse]
+        if len(missing) > 1:
+            progress(f"  solving {len(missing)} coarse models ...")
+        solved = solve_map(solve_model, [(coarse_model, dict(zip(names, x))) for x in missing])
+        for x, (families, _) in zip(missing, solved):
+            last_coarse[tuple(x)] = families
+
     def residual(x):
-        if tuple(x) not in last_coarse:
-            last_coarse[tuple(x)] = coarse_model(dict(zip(names, x)))[0]
         return relative_residuals(last_coarse[tuple(x)], targets, scale, count)
+
+    def workers(function, xs):  # gauss_newton's map over residuals
+        solve_coarse(xs)
+        return map(function, xs)
 
     def fine_check(x, label):
         progress(f"fine check of the {label} (size {fine[0]}, {solver}) ...")
-        families, wheelset = fine_model(dict(zip(names, x)))
+        values = dict(zip(names, x))
+        coarse_too = [(coarse_model, values)] if tuple(x) not in last_coarse else []
+        (families, wheelset), *coarse_solved = solve_map(solve_model, [(fine_model, values)] + coarse_too)
+        if coarse_solved:
+            last_coarse[tuple(x)] = coarse_solved[0][0]
         fine_r = relative_residuals(families, targets, None, count)
-        residual(x)  # the coarse solution at x (cached after the first time)
         coarse_r = relative_residuals(last_coarse[tuple(x)], targets, None, count)
         progress(f"fine check: residuals [{', '.join(f'{v * 100:+.2f}' for v in fine_r)}] %")
         # f_fine / f_coarse per target mode: the discretisation correction of the coarse model
@@ -441,7 +487,8 @@ def fit_wheelset(targets, parameters: list[Parameter], dimensions, brake_discs, 
         progress(f"coarse fit (pass {level + 1}; size {coarse[0]}, rim {coarse[1]}), {len(names)} dimensions, "
                  f"{len(targets)} target modes against targets / (fine/coarse ratios "
                  f"{', '.join(f'{c:.3f}' for c in scale)})")
-        result = gauss_newton(residual, x, lower, upper, step, max_iterations, tolerance, jacobian, progress)
+        result = gauss_newton(residual, x, lower, upper, step, max_iterations, tolerance, jacobian, progress,
+                              workers)
         x, jacobian = result.x, result.jacobian
         families, wheelset, fine_r, new_scale = fine_check(x, f"pass {level + 1} result")
         coarse_f = {family: hz for family, hz, _ in last_coarse[tuple(x)]}

@@ -3,6 +3,7 @@ torsion frequencies given by theory nobody here wrote; bad targets and bounds; t
 paper-table1 preset against the paper's Table 1 through mesh, modes, convert and inspect."""
 
 import json
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -194,53 +195,81 @@ def test_mesh_preset_takes_the_preset_and_explicit_options_override(monkeypatch,
     assert unknown.exit_code == 1 and "--preset nope: unknown" in unknown.output
 
 
-def test_fit_command_with_a_stand_in_model(monkeypatch, tmp_path):
+# The stand-in of test_fit_command_with_a_stand_in_model: fine frequencies linear in the web and
+# bore dimensions (f = f0 (1 + A dx)), the coarse model (size > 0.1) stiffer by fixed factors up
+# to 20 % as the real coarse mesh is. Module level, so that --jobs can send it to worker processes.
+STAND_IN_NAMES = ("web_thickness_rim", "axle_bore_diameter")
+STAND_IN_X0 = np.array([0.028, 0.065])
+STAND_IN_F0 = np.array([94.8, 163.2, 268.6, 335.4, 411.3])
+STAND_IN_A = np.array([[2.0, -1.0], [10.0, -2.0], [12.0, 4.0], [12.0, -3.0], [12.0, 8.0]])  # per m x 1000
+STAND_IN_STIFFER = np.array([1.01, 1.04, 1.15, 1.08, 1.20])
+FAMILIES = ("1st bending", "2nd bending", "1st umbrella", "3rd bending", "2nd umbrella")
+
+
+@dataclass(frozen=True)
+class LinearStandIn:
+    """Stands in for fe2modal.fit.WheelsetModel (same constructor, same call)."""
+
+    dimensions: object
+    brake_discs: object
+    profile: str
+    size: float
+    rim_size: float | None
+    count: int
+    solver: str = "embedded"
+
+    def __call__(self, values):
+        import meshio
+
+        from fe2modal.mesh import WheelsetMesh
+
+        x = np.array([values[n] for n in STAND_IN_NAMES])
+        f = STAND_IN_F0 * (1 + STAND_IN_A @ (x - STAND_IN_X0)) * (STAND_IN_STIFFER if self.size > 0.1 else 1.0)
+        listed = [("1st torsion", 75.0, 1)] + [(n, hz, 1 if "umbrella" in n else 2) for n, hz in zip(FAMILIES, f)]
+        tet = meshio.Mesh(np.vstack([np.eye(3), np.zeros(3), np.full((6, 3), 0.25)]),
+                          [("tetra10", np.arange(10)[None, :])])
+        return sorted(listed, key=lambda e: e[1]), WheelsetMesh(tet, {}, {}, 1.0)
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_fit_command_with_a_stand_in_model(monkeypatch, tmp_path, jobs):
     """The whole `fe2modal fit` path (coarse fit, fine check, fine/coarse correction, report
-    files, deck) on a stand-in for the mesher and eigen-solver: fine frequencies linear in the
-    web and bore dimensions (f = f0 (1 + A dx)), the coarse model stiffer by fixed factors up to
-    20 % as the real coarse mesh is. The fit must land on the fine model's exact solution (to
-    0.05 %), which needs the correction: the coarse model alone would be 20 % off."""
+    files, deck) on LinearStandIn for the mesher and eigen-solver. The fit must land on the fine
+    model's exact solution (to 0.05 %), which needs the correction: the coarse model alone would
+    be 20 % off. With --jobs 2 the models are solved in worker processes and every model
+    solution of the record is the same as in one process."""
     import csv
 
-    import meshio
-
     import fe2modal.fit as fit_module
-    from fe2modal.mesh import WheelsetMesh
 
-    names = ["web_thickness_rim", "axle_bore_diameter"]
-    x0 = np.array([0.028, 0.065])
-    f0 = np.array([94.8, 163.2, 268.6, 335.4, 411.3])
-    a = np.array([[2.0, -1.0], [10.0, -2.0], [12.0, 4.0], [12.0, -3.0], [12.0, 8.0]])  # per m x 1000
-    truth = x0 + np.array([0.004, 0.015])
-    targets = f0 * (1 + a @ (truth - x0))
-    stiffer = np.array([1.01, 1.04, 1.15, 1.08, 1.20])
-    families = ["1st bending", "2nd bending", "1st umbrella", "3rd bending", "2nd umbrella"]
-    tet = meshio.Mesh(np.vstack([np.eye(3), np.zeros(3), np.full((6, 3), 0.25)]),
-                      [("tetra10", np.arange(10)[None, :])])
-
-    def stand_in(dimensions, brake_discs, profile, size, rim_size, count, solver="embedded"):
-        def model(values):
-            x = np.array([values[n] for n in names])
-            f = f0 * (1 + a @ (x - x0)) * (stiffer if size > 0.1 else 1.0)
-            listed = [("1st torsion", 75.0, 1)] + [(n, hz, 1 if "umbrella" in n else 2) for n, hz in zip(families, f)]
-            return sorted(listed, key=lambda e: e[1]), WheelsetMesh(tet, {}, {}, 1.0)
-        return model
-
-    monkeypatch.setattr(fit_module, "wheelset_model", stand_in)
+    truth = STAND_IN_X0 + np.array([0.004, 0.015])
+    targets = STAND_IN_F0 * (1 + STAND_IN_A @ (truth - STAND_IN_X0))
+    monkeypatch.setattr(fit_module, "WheelsetModel", LinearStandIn)
     target_file = tmp_path / "targets.csv"
-    target_file.write_text("family,frequency_hz\n" + "".join(f"{n},{t}\n" for n, t in zip(families, targets)))
+    target_file.write_text("family,frequency_hz\n" + "".join(f"{n},{t}\n" for n, t in zip(FAMILIES, targets)))
     out = tmp_path / "fitted.inp"
-    result = CliRunner().invoke(main, ["fit", "--targets", str(target_file), "-o", str(out), "--vary", names[0],
-                                       "--vary", names[1], "--tolerance", "1e-5", "--fine-tolerance", "5e-4"])
+    result = CliRunner().invoke(main, ["fit", "--targets", str(target_file), "-o", str(out),
+                                       "--vary", STAND_IN_NAMES[0], "--vary", STAND_IN_NAMES[1],
+                                       "--tolerance", "1e-5", "--fine-tolerance", "5e-4", "--jobs", jobs])
     assert result.exit_code == 0, result.output
     report = json.loads((tmp_path / "fitted.fit.json").read_text())
-    fitted = np.array([report["fitted_m"][n] for n in names])
+    fitted = np.array([report["fitted_m"][n] for n in STAND_IN_NAMES])
     np.testing.assert_allclose(fitted, truth, rtol=5e-4)
     assert report["order_kept"] is True
     rows = list(csv.DictReader((tmp_path / "fitted.fit-modes.csv").open()))
-    assert [r["mode"] for r in rows] == families
+    assert [r["mode"] for r in rows] == list(FAMILIES)
     assert max(abs(float(r["residual_pct"])) for r in rows) < 0.05
     dims = list(csv.DictReader((tmp_path / "fitted.fit-dimensions.csv").open()))
     assert [float(d["from_mm"]) for d in dims] == pytest.approx([28.0, 65.0])
     assert "CALIBRATED" in out.read_text().splitlines()[1]
     assert "2nd umbrella" in result.output and "residual" in result.output
+    evaluations = [e for p in report["passes"][1:] for e in p["coarse_evaluations"]]
+    assert len(evaluations) >= 3 and all(set(e) >= {"kind", "x", "residuals"} for e in evaluations)
+    if jobs == "2":  # the same model solutions, in the same order, as in one process
+        serial = tmp_path / "serial"
+        again = CliRunner().invoke(main, ["fit", "--targets", str(target_file), "-o", str(serial / "fitted.inp"),
+                                          "--vary", STAND_IN_NAMES[0], "--vary", STAND_IN_NAMES[1],
+                                          "--tolerance", "1e-5", "--fine-tolerance", "5e-4", "--jobs", "1"])
+        assert again.exit_code == 0, again.output
+        serial_report = json.loads((serial / "fitted.fit.json").read_text())
+        assert serial_report["passes"] == report["passes"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import click
@@ -52,9 +53,12 @@ DEFAULT_VARY = ("web_thickness_rim", "web_thickness_hub", "rim_inner_diameter", 
                    "corrected by the fine/coarse frequency ratios.")
 @click.option("--fine-tolerance", type=click.FloatRange(0, 1), default=0.02, show_default=True,
               help="A fine check within this of every target ends the fit.")
+@click.option("--jobs", type=click.IntRange(1), default=os.cpu_count() or 1, show_default="the core count",
+              help="Worker processes solving models side by side (the finite-difference sensitivities, "
+                   "a fine check with its coarse twin); each coarse model needs about 1-2 GiB.")
 def command(output, target_spec, target_items, vary, bound_items, brake_discs, profile, coarse_size,
             coarse_rim_size, size, rim_size, solver, count, step, max_iterations, tolerance, fine_passes,
-            fine_tolerance):
+            fine_tolerance, jobs):
     """CALIBRATE the parametric wheelset to target modal frequencies (FE model updating).
 
     Adjusts the assumed dimensions of `fe2modal mesh` (each within physical bounds stated in
@@ -74,7 +78,7 @@ def command(output, target_spec, target_items, vary, bound_items, brake_discs, p
     discs.check(dimensions)
     fit, wheelset = fit_wheelset(targets, parameters, dimensions, discs, profile, (coarse_size, coarse_rim_size),
                                  (size, rim_size), count, solver, step, max_iterations, tolerance, fine_passes,
-                                 fine_tolerance, progress=click.echo)
+                                 fine_tolerance, jobs, progress=click.echo)
     output.parent.mkdir(parents=True, exist_ok=True)
     write_inp(output, wheelset, title="fe2modal parametric wheelset (m), dimensions CALIBRATED by fe2modal fit to "
                                       + ", ".join(f"{f} {hz:g} Hz" for f, hz in targets) + " (not predicted)")

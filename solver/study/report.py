@@ -296,24 +296,28 @@ def _spectra_figure(cases, marks_by_speed):
     return figure
 
 
-def _whirl(cases) -> tuple[dict, object]:
-    """Whirl frequencies of the flexible runs' body at each short-wave speed, and the body
-    file's Campbell diagram over 0..400 km/h (None without a flexible run)."""
+def whirl_by_speed(cases) -> dict:
+    """speed (km/h) -> whirl marks [(label, Hz)] of the flexible run of each case (one
+    Campbell solution per speed: the report's table and Fig. 17 share them)."""
+    return {case.speed_kmh: whirl_marks(run) for case in cases
+            for run in case.comparison.runs if run.wheelset_model == "flexible"}
+
+
+def _campbell_diagram(cases):
+    """The flexible runs' body file's Campbell diagram over 0..400 km/h (None without a
+    flexible run whose body file is still there)."""
     from solver.flexible.campbell import body_campbell
 
-    marks = {case.speed_kmh: whirl_marks(run) for case in cases
-             for run in case.comparison.runs if run.wheelset_model == "flexible"}
     bodies = [run.results.case["resolved"]["wheelset"].get("body") for case in cases
               for run in case.comparison.runs if run.wheelset_model == "flexible"]
     bodies = [body for body in bodies if body and Path(body).is_file()]
-    if not bodies:
-        return marks, None
-    return marks, body_campbell(bodies[0], np.arange(0.0, 401.0, 25.0))
+    return body_campbell(bodies[0], np.arange(0.0, 401.0, 25.0)) if bodies else None
 
 
-def short_wave_spectra(cases) -> list[dict]:
+def short_wave_spectra(cases, whirl: dict) -> list[dict]:
     """Per short-wave case (its first realisation): the excitation frequency, the flexible
-    wheelset's at-rest mode and whirl frequencies at its speed, and per model the peaks of
+    wheelset's at-rest mode and whirl frequencies at its speed (``whirl``: whirl_by_speed),
+    and per model the peaks of
     the vertical force's Welch spectrum (paper Fig. 17), so that which model shows a peak
     at the at-rest bending frequency is read from numbers (docs/wheelset-models.md)."""
     rows = []
@@ -327,12 +331,11 @@ def short_wave_spectra(cases) -> list[dict]:
             from flexwheelset.body import read_body
 
             at_rest = [float(f) for f in read_body(body).frequencies_hz]
-        whirl = next((whirl_marks(r) for r in flexible if r.wheelset_model == "flexible"), [])
         modes = _distinct(at_rest)
         rows.append({
             "case": case.case, "speed_kmh": case.speed_kmh,
             "excitation_hz": spectra[0].excitation_hz if spectra else [],
-            "at_rest_hz": at_rest, "whirl_hz": dict(whirl),
+            "at_rest_hz": at_rest, "whirl_hz": dict(whirl.get(case.speed_kmh, [])),
             "band_half_width_hz": MODE_BAND_HZ,
             "models": {s.label: {"bin_hz": s.bin_hz, "peaks_hz": s.peaks_hz,
                                  "peaks_psd_n2_per_hz": s.peaks_psd,
@@ -366,8 +369,9 @@ def _band_power(spectrum, centre) -> float:
         if np.count_nonzero(inside) > 1 else math.nan
 
 
-def write_figures(cases, directory: Path) -> list[Path]:
-    """The paper's figures for the cases the study has; the paths written."""
+def write_figures(cases, directory: Path, whirl: dict) -> list[Path]:
+    """The paper's figures for the cases the study has, Fig. 17 marked with ``whirl``
+    (whirl_by_speed); the paths written."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -397,8 +401,8 @@ def write_figures(cases, directory: Path) -> list[Path]:
                             "Fig. 15: creepages"), "fig15-creepages.png")
     if short:
         save(_short_wave_time_figure(short), "fig16-short-wave-force.png")
-        marks, diagram = _whirl(short)
-        save(_spectra_figure(short, marks), "fig17-short-wave-spectra.png")
+        save(_spectra_figure(short, whirl), "fig17-short-wave-spectra.png")
+        diagram = _campbell_diagram(short)
         if diagram is not None:
             wavelengths = sorted({row["wavelength_m"] for row in table4(short)})
             save(campbell_figure(diagram.speeds_kmh, diagram.spin_hz, diagram.lines,
@@ -485,7 +489,8 @@ def study_report(directory, output=None, wheel="1L", window=None) -> dict:
         raise InputError(f"-o {output}: exists and is not a directory")
     cases, notes = load_cases(directory, wheel, window)
     output.mkdir(parents=True, exist_ok=True)
-    figures = write_figures(cases, output)
+    whirl = whirl_by_speed(_first_realisations(cases, "short-wave"))
+    figures = write_figures(cases, output, whirl)
     tables = case_tables(cases)
     for table in tables:
         write_text(output / f"case-{table['case']}.csv", _csv(table))
@@ -497,7 +502,7 @@ def study_report(directory, output=None, wheel="1L", window=None) -> dict:
         "windows_s": {f"{c.case}" + ("" if c.seed is None else f"-seed{c.seed}"):
                       list(c.comparison.window) for c in cases},
         "findings": findings, "table4": table4(cases),
-        "short_wave_spectra": short_wave_spectra(cases), "cases": tables,
+        "short_wave_spectra": short_wave_spectra(cases, whirl), "cases": tables,
         "figures": [str(f) for f in figures], "notes": notes})
     write_text(output / "report.json", json.dumps(record, indent=1) + "\n")
     write_text(output / "report.md", _markdown(record))
