@@ -267,6 +267,10 @@ def forward_difference_jacobian(evaluate: Callable, s: np.ndarray, r: np.ndarray
     steps = np.where(s + step <= 1.0, step, -step)
     trials = [s + h * np.eye(len(s))[j] for j, h in enumerate(steps)]
     columns = [(r_j - r) / h for r_j, h in zip(evaluate(trials, "sensitivity"), steps)]
+    broken = [j for j, column in enumerate(columns) if not np.all(np.isfinite(column))]
+    if broken:
+        raise InputError(f"no model at the finite-difference step of parameter(s) {broken} (counted from 0): "
+                         "narrow their bounds or take a smaller step")
     return np.column_stack(columns) if columns else np.empty((len(r), 0))
 
 
@@ -275,7 +279,8 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
                  progress=print, workers: Callable = map) -> LeastSquaresFit:
     """Bounded Gauss-Newton with a trust region and Broyden updates of the sensitivities.
 
-    residual        x -> r (relative frequency errors); each call is one model solution
+    residual        x -> r (relative frequency errors); each call is one model solution;
+                    NaN where x has no model (a step there is rejected, the region shrunk)
     x0, lower, upper  start and bounds (arrays, m)
     step            finite-difference step as a fraction of each parameter's bound range
                     (large enough to rise above the remeshing noise of the frequencies)
@@ -311,6 +316,10 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
         if np.linalg.norm(ds) < 1e-3:
             break  # the bounds or a stationary point stop the descent
         (r_new,) = evaluate([s + ds], "step")
+        if not np.all(np.isfinite(r_new)):  # no model there (e.g. parts that no longer fit)
+            radius /= 4.0
+            history[-1]["accepted"] = False
+            continue
         jac += np.outer(r_new - r - jac @ ds, ds) / (ds @ ds)  # Broyden's rank-one update
         if np.linalg.norm(r_new) < np.linalg.norm(r):
             s, r, radius = s + ds, r_new, min(2.0 * radius, 0.5)
@@ -347,6 +356,13 @@ def solve_families(mesh, count: int, solver: str = "embedded", progress=print) -
 
 
 @dataclass(frozen=True)
+class InvalidGeometry:
+    """What WheelsetModel returns for dimensions that make no wheelset (the check's message)."""
+
+    reason: str
+
+
+@dataclass(frozen=True)
 class WheelsetModel:
     """values -> (families, WheelsetMesh): the wheelset with those dimensions (name -> m, the
     others from dimensions and brake_discs) meshed and solved. Picklable, so that `fe2modal fit
@@ -364,6 +380,11 @@ class WheelsetModel:
         from fe2modal.mesh import build_wheelset
 
         dims, discs = apply_values(self.dimensions, self.brake_discs, values)
+        try:
+            dims.check()
+            discs.check(dims)
+        except InputError as exc:
+            return InvalidGeometry(str(exc)), None
         for attempt in range(MESH_ATTEMPTS):  # gmsh fails on a few geometries at a given size
             shrink = MESH_SHRINK ** attempt
             try:
@@ -454,14 +475,19 @@ def _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse,
     def solve_coarse(xs):
         """The coarse models at xs not solved yet, solved by solve_map (side by side)."""
         missing = [x for x in xs if tuple(x) not in last_coarse]
-        if len(missing) > 1:
-            progress(f"  solving {len(missing)} coarse models ...")
+        started = time.perf_counter()
         solved = solve_map(solve_model, [(coarse_model, dict(zip(names, x))) for x in missing])
-        for x, (families, _) in zip(missing, solved):
+        for k, (x, (families, _)) in enumerate(zip(missing, solved), 1):
             last_coarse[tuple(x)] = families
+            if len(missing) > 1:
+                progress(f"  coarse model {k} of {len(missing)} solved ({time.perf_counter() - started:.0f} s)")
 
     def residual(x):
-        return relative_residuals(last_coarse[tuple(x)], targets, scale, count)
+        families = last_coarse[tuple(x)]
+        if isinstance(families, InvalidGeometry):
+            progress(f"  no wheelset at this step ({families.reason})")
+            return np.full(len(targets), np.nan)
+        return relative_residuals(families, targets, scale, count)
 
     def workers(function, xs):  # gauss_newton's map over residuals
         solve_coarse(xs)

@@ -58,6 +58,20 @@ def test_bounds_hold_when_the_target_lies_outside():
     assert fit.x[0] == pytest.approx(1.0, abs=1e-9)
 
 
+def test_a_step_where_no_model_exists_is_rejected():
+    """r = x - 2 on [0, 1], but no model (NaN) above x = 0.7, as when the dimensions of a step
+    make no wheelset: the step is rejected and the trust region shrinks; the fit ends inside
+    the valid region, as close to the bound as the halving steps get, and does not abort."""
+    def residual(x):
+        return np.array([np.nan if x[0] > 0.7 else x[0] - 2.0])
+
+    fit = gauss_newton(residual, [0.5], [0.0], [1.0], max_iterations=12, progress=lambda message: None)
+    assert 0.6 < fit.x[0] <= 0.7
+    assert any(e.get("accepted") is False for e in fit.history)
+    with pytest.raises(InputError, match="finite-difference step"):
+        gauss_newton(residual, [0.65], [0.0], [1.0], progress=lambda message: None)
+
+
 def test_modes_paired_by_type_not_index():
     """The residual of a target comes from the mode of its type wherever it sits in the list,
     and a missing type is a clear error."""
