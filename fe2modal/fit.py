@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from scipy.optimize import lsq_linear
+from scipy.optimize import linprog, lsq_linear
 
 from flexwheelset.errors import InputError
 
@@ -274,9 +274,34 @@ def forward_difference_jacobian(evaluate: Callable, s: np.ndarray, r: np.ndarray
     return np.column_stack(columns) if columns else np.empty((len(r), 0))
 
 
+#: What a fit minimises: the sum of the squared residuals (FE model updating's usual choice,
+#: [Friswell 1995] ch. 7) or the largest residual (a Chebyshev fit: every mode within the
+#: least possible band, for a requirement stated per mode).
+OBJECTIVES = ("least-squares", "minimax")
+
+
+def linearised_step(jac: np.ndarray, r: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                    objective: str = "least-squares") -> np.ndarray:
+    """The step ds within lo..hi that minimises the objective of r + jac ds: a bounded linear
+    least-squares problem, or for "minimax" the linear programme min t subject to
+    -t <= r + jac ds <= t."""
+    if objective == "least-squares":
+        return lsq_linear(jac, -r, bounds=(lo, hi)).x
+    m, n = jac.shape
+    ones = np.ones((m, 1))
+    result = linprog(np.r_[np.zeros(n), 1.0], A_ub=np.block([[jac, -ones], [-jac, -ones]]), b_ub=np.r_[-r, r],
+                     bounds=list(zip(lo, hi)) + [(0.0, None)], method="highs")
+    return result.x[:n]
+
+
+def objective_value(r: np.ndarray, objective: str = "least-squares") -> float:
+    """The measure a step must lower: |r| (2-norm) or max |r_k|."""
+    return float(np.linalg.norm(r) if objective == "least-squares" else np.abs(r).max())
+
+
 def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper, step: float = 0.1,
                  max_iterations: int = 8, tolerance: float = 0.005, jacobian: np.ndarray | None = None,
-                 progress=print, workers: Callable = map) -> LeastSquaresFit:
+                 progress=print, workers: Callable = map, objective: str = "least-squares") -> LeastSquaresFit:
     """Bounded Gauss-Newton with a trust region and Broyden updates of the sensitivities.
 
     residual        x -> r (relative frequency errors); each call is one model solution;
@@ -290,6 +315,7 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
     workers         map-like callable, workers(residual, xs): how several residuals are
                     evaluated (the finite differences); the built-in map, or an executor's
                     map to solve them in parallel (as scipy.optimize's `workers`)
+    objective       one of OBJECTIVES: least squares, or minimax (each step a linear programme)
     """
     x0, lower, upper = (np.asarray(a, dtype=float) for a in (x0, lower, upper))
     span = upper - lower
@@ -312,7 +338,7 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
         if np.abs(r).max() <= tolerance:
             break
         lo, hi = np.maximum(-s, -radius), np.minimum(1.0 - s, radius)
-        ds = lsq_linear(jac, -r, bounds=(lo, hi)).x
+        ds = linearised_step(jac, r, lo, hi, objective)
         if np.linalg.norm(ds) < 1e-3:
             break  # the bounds or a stationary point stop the descent
         (r_new,) = evaluate([s + ds], "step")
@@ -321,7 +347,7 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
             history[-1]["accepted"] = False
             continue
         jac += np.outer(r_new - r - jac @ ds, ds) / (ds @ ds)  # Broyden's rank-one update
-        if np.linalg.norm(r_new) < np.linalg.norm(r):
+        if objective_value(r_new, objective) < objective_value(r, objective):
             s, r, radius = s + ds, r_new, min(2.0 * radius, 0.5)
             history[-1]["accepted"] = True
         else:
@@ -440,7 +466,8 @@ class WheelsetFit:
 def fit_wheelset(targets, parameters: list[Parameter], dimensions, brake_discs, profile: str = "S1002",
                  coarse=(0.2, 0.1), fine=(0.06, None), count: int = 20, solver: str = "embedded",
                  step: float = 0.1, max_iterations: int = 8, tolerance: float = 0.005, fine_passes: int = 2,
-                 fine_tolerance: float = 0.02, jobs: int = 1, progress=print):
+                 fine_tolerance: float = 0.02, jobs: int = 1, objective: str = "least-squares",
+                 progress=print):
     """Fit the parameters on the coarse mesh, check on the fine one, correct and refit if needed.
 
     targets     [(family, Hz)] in the order the model must reproduce
@@ -449,19 +476,21 @@ def fit_wheelset(targets, parameters: list[Parameter], dimensions, brake_discs, 
     count       modes solved (rigid ones included); solver  of the fine check
     fine_passes   fine-mesh checks at most; fine_tolerance  max |f / t - 1| that ends them
     jobs        worker processes solving the finite-difference models side by side
+    objective   one of OBJECTIVES (gauss_newton)
     Returns (WheelsetFit, the fine WheelsetMesh).
     """
     if jobs <= 1:
         return _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse, fine, count, solver,
-                             step, max_iterations, tolerance, fine_passes, fine_tolerance, map, progress)
+                             step, max_iterations, tolerance, fine_passes, fine_tolerance, map, objective, progress)
     # spawned, not forked: gmsh keeps global state that a forked child must not share
     with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
         return _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse, fine, count, solver,
-                             step, max_iterations, tolerance, fine_passes, fine_tolerance, pool.map, progress)
+                             step, max_iterations, tolerance, fine_passes, fine_tolerance, pool.map, objective,
+                             progress)
 
 
 def _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse, fine, count, solver, step,
-                  max_iterations, tolerance, fine_passes, fine_tolerance, solve_map, progress):
+                  max_iterations, tolerance, fine_passes, fine_tolerance, solve_map, objective, progress):
     """fit_wheelset with the map (built-in or a process pool's) that solves the coarse models."""
     start_time = time.perf_counter()
     names = [p.name for p in parameters]
@@ -514,7 +543,7 @@ def _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse,
                  f"{len(targets)} target modes against targets / (fine/coarse ratios "
                  f"{', '.join(f'{c:.3f}' for c in scale)})")
         result = gauss_newton(residual, x, lower, upper, step, max_iterations, tolerance, jacobian, progress,
-                              workers)
+                              workers, objective)
         x, jacobian = result.x, result.jacobian
         families, wheelset, fine_r, new_scale = fine_check(x, f"pass {level + 1} result")
         coarse_f = {family: hz for family, hz, _ in last_coarse[tuple(x)]}
@@ -532,7 +561,7 @@ def _fit_wheelset(targets, parameters, dimensions, brake_discs, profile, coarse,
                       {"profile": profile, "brake_discs": brake_discs.arrangement, "coarse": list(coarse),
                        "fine": list(fine), "count": count, "solver": solver, "step": step,
                        "max_iterations": max_iterations, "tolerance": tolerance,
-                       "fine_passes": fine_passes, "fine_tolerance": fine_tolerance})
+                       "fine_passes": fine_passes, "fine_tolerance": fine_tolerance, "objective": objective})
     return fit, wheelset
 
 

@@ -58,6 +58,21 @@ def test_bounds_hold_when_the_target_lies_outside():
     assert fit.x[0] == pytest.approx(1.0, abs=1e-9)
 
 
+def test_least_squares_and_minimax_objectives():
+    """Three residuals x - 1, x - 2, x - 4 of one parameter on [0, 10]: least squares puts x at
+    their mean, 7/3; minimax at the middle of the extremes, 2.5, where the largest residual
+    is 1.5, the least any x gives (exact for a linear model, up to the solvers' round-off)."""
+    def residual(x):
+        return x[0] - np.array([1.0, 2.0, 4.0])
+
+    squares = gauss_newton(residual, [5.0], [0.0], [10.0], tolerance=0.0, progress=lambda message: None)
+    minimax = gauss_newton(residual, [5.0], [0.0], [10.0], tolerance=0.0, objective="minimax",
+                           progress=lambda message: None)
+    assert squares.x[0] == pytest.approx(7 / 3, abs=1e-6)
+    assert minimax.x[0] == pytest.approx(2.5, abs=1e-6)
+    assert np.abs(minimax.residuals).max() == pytest.approx(1.5, abs=1e-6)
+
+
 def test_a_step_where_no_model_exists_is_rejected():
     """r = x - 2 on [0, 1], but no model (NaN) above x = 0.7, as when the dimensions of a step
     make no wheelset: the step is rejected and the trust region shrinks; the fit ends inside

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from flexwheelset.errors import InputError
-from fe2modal.fit import (TARGET_SETS, assumed_bounds, check_targets, fit_wheelset, parse_bound_items,
+from fe2modal.fit import (OBJECTIVES, TARGET_SETS, assumed_bounds, check_targets, fit_wheelset, parse_bound_items,
                           parse_target_items, read_targets, report_text, resolve_parameters, write_report)
 from fe2modal.mesh import BRAKE_DISC_ARRANGEMENTS, BrakeDiscs, WheelsetDimensions, write_inp
 
@@ -56,9 +56,12 @@ DEFAULT_VARY = ("web_thickness_rim", "web_thickness_hub", "rim_inner_diameter", 
 @click.option("--jobs", type=click.IntRange(1), default=os.cpu_count() or 1, show_default="the core count",
               help="Worker processes solving models side by side (the finite-difference sensitivities, "
                    "a fine check with its coarse twin); each coarse model needs about 1-2 GiB.")
+@click.option("--objective", type=click.Choice(OBJECTIVES), default="least-squares", show_default=True,
+              help="Minimise the sum of squared residuals, or the largest one (minimax: every mode within "
+                   "the narrowest band the dimensions allow).")
 def command(output, target_spec, target_items, vary, bound_items, brake_discs, profile, coarse_size,
             coarse_rim_size, size, rim_size, solver, count, step, max_iterations, tolerance, fine_passes,
-            fine_tolerance, jobs):
+            fine_tolerance, jobs, objective):
     """CALIBRATE the parametric wheelset to target modal frequencies (FE model updating).
 
     Adjusts the assumed dimensions of `fe2modal mesh` (each within physical bounds stated in
@@ -78,7 +81,7 @@ def command(output, target_spec, target_items, vary, bound_items, brake_discs, p
     discs.check(dimensions)
     fit, wheelset = fit_wheelset(targets, parameters, dimensions, discs, profile, (coarse_size, coarse_rim_size),
                                  (size, rim_size), count, solver, step, max_iterations, tolerance, fine_passes,
-                                 fine_tolerance, jobs, progress=click.echo)
+                                 fine_tolerance, jobs, objective, progress=click.echo)
     output.parent.mkdir(parents=True, exist_ok=True)
     write_inp(output, wheelset, title="fe2modal parametric wheelset (m), dimensions CALIBRATED by fe2modal fit to "
                                       + ", ".join(f"{f} {hz:g} Hz" for f, hz in targets) + " (not predicted)")
