@@ -464,7 +464,7 @@ class WheelsetFit:
 
 
 def fit_wheelset(targets, parameters: list[Parameter], dimensions, brake_discs, profile: str = "S1002",
-                 coarse=(0.2, 0.1), fine=(0.06, None), count: int = 20, solver: str = "embedded",
+                 coarse=(0.15, 0.05), fine=(0.06, None), count: int = 20, solver: str = "embedded",
                  step: float = 0.1, max_iterations: int = 8, tolerance: float = 0.005, fine_passes: int = 2,
                  fine_tolerance: float = 0.02, jobs: int = 1, objective: str = "least-squares",
                  progress=print):

@@ -34,8 +34,11 @@ DEFAULT_VARY = ("web_thickness_rim", "web_thickness_hub", "rim_inner_diameter", 
 @click.option("--brake-discs", type=click.Choice(BRAKE_DISC_ARRANGEMENTS), default=BrakeDiscs.arrangement,
               show_default=True, help="Brake-disc arrangement of the wheelset.")
 @click.option("--profile", default="S1002", show_default=True, help="Wheel profile revolved as the tread.")
-@click.option("--coarse-size", type=float, default=0.2, show_default=True, help="Axle element size of the fitting mesh, m.")
-@click.option("--coarse-rim-size", type=float, default=0.1, show_default=True, help="Wheel element size of the fitting mesh, m.")
+@click.option("--coarse-size", type=float, default=0.15, show_default=True,
+              help="Axle element size of the fitting mesh, m (0.15 with --coarse-rim-size 0.05: within 1.7 % of "
+                   "the default mesh, a fifth of its time).")
+@click.option("--coarse-rim-size", type=float, default=0.05, show_default=True,
+              help="Wheel element size of the fitting mesh, m.")
 @click.option("--size", type=float, default=0.06, show_default=True, help="Axle element size of the checked mesh, m.")
 @click.option("--rim-size", type=float, default=None, help="Wheel element size of the checked mesh, m [default: 0.6 x --size].")
 @click.option("--solver", type=click.Choice(["embedded", "calculix"]), default="embedded", show_default=True,
