@@ -233,6 +233,27 @@ def resolve_parameters(names, start: dict[str, float], bounds: dict[str, tuple[f
     return out
 
 
+def read_start(path, *dataclasses_) -> dict[str, float]:
+    """Start dimensions (name -> m) from a JSON file: an earlier fit's OUTPUT.fit.json (its
+    "fitted_m") or a plain {"name": metres} object; every name a field of the dataclasses
+    (WheelsetDimensions, BrakeDiscs), every value a number (the geometry checks of the mesher
+    judge whether they make a wheelset). InputError naming the file and the entry otherwise."""
+    try:
+        document = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as exc:
+        raise InputError(f"--start {path}: cannot read it as JSON ({exc})") from exc
+    values = document.get("fitted_m", document) if isinstance(document, dict) else None
+    if not isinstance(values, dict) or not values:
+        raise InputError(f"--start {path}: expected a fit report (\"fitted_m\") or an object of dimension: metres")
+    known = {f.name for dc in dataclasses_ for f in fields(dc) if f.type in ("float", float)}
+    for name, value in values.items():
+        if name not in known:
+            raise InputError(f"--start {path}: {name!r} is not a wheelset dimension")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+            raise InputError(f"--start {path}: {name} = {value!r}, expected a number of metres")
+    return {name: float(value) for name, value in values.items()}
+
+
 def parse_bound_items(items) -> dict[str, tuple[float, float]]:
     """--bound 'NAME=LO,HI' options (m) as name -> (lo, hi)."""
     out = {}
@@ -262,15 +283,21 @@ class LeastSquaresFit:
 
 def forward_difference_jacobian(evaluate: Callable, s: np.ndarray, r: np.ndarray, step: float) -> np.ndarray:
     """dr/ds by forward differences of size `step` in the scaled parameters (0..1), each step
-    towards the interior so that it stays inside the bounds; evaluate(points, kind) -> residuals
-    of all the trial points at once (they may be solved in parallel)."""
+    towards the interior so that it stays inside the bounds, and the other way where there is
+    no model (NaN residuals); evaluate(points, kind) -> residuals of all the trial points at
+    once (they may be solved in parallel)."""
     steps = np.where(s + step <= 1.0, step, -step)
-    trials = [s + h * np.eye(len(s))[j] for j, h in enumerate(steps)]
-    columns = [(r_j - r) / h for r_j, h in zip(evaluate(trials, "sensitivity"), steps)]
+    unit = np.eye(len(s))
+    columns = [(r_j - r) / h for r_j, h in zip(evaluate([s + h * unit[j] for j, h in enumerate(steps)],
+                                                         "sensitivity"), steps)]
+    broken = [j for j, column in enumerate(columns) if not np.all(np.isfinite(column))]
+    backward = [j for j in broken if 0.0 <= s[j] - steps[j] <= 1.0]
+    for j, r_j in zip(backward, evaluate([s - steps[j] * unit[j] for j in backward], "sensitivity")):
+        columns[j] = (r_j - r) / -steps[j]
     broken = [j for j, column in enumerate(columns) if not np.all(np.isfinite(column))]
     if broken:
-        raise InputError(f"no model at the finite-difference step of parameter(s) {broken} (counted from 0): "
-                         "narrow their bounds or take a smaller step")
+        raise InputError(f"no model on either side of the finite-difference step of parameter(s) {broken} "
+                         "(counted from 0): narrow their bounds or take a smaller step")
     return np.column_stack(columns) if columns else np.empty((len(r), 0))
 
 
@@ -309,7 +336,8 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
     x0, lower, upper  start and bounds (arrays, m)
     step            finite-difference step as a fraction of each parameter's bound range
                     (large enough to rise above the remeshing noise of the frequencies)
-    max_iterations  Gauss-Newton steps after the sensitivities
+    max_iterations  Gauss-Newton steps after the sensitivities (after two rejected steps in a
+                    row the updated sensitivities are taken again by finite differences)
     tolerance       stop when every |r_k| is below this
     jacobian        dr/ds from an earlier fit to reuse (skips the finite differences)
     workers         map-like callable, workers(residual, xs): how several residuals are
@@ -333,25 +361,32 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
     s = (x0 - lower) / span
     (r,) = evaluate([s], "start")
     jac = forward_difference_jacobian(evaluate, s, r, step) if jacobian is None else jacobian.copy()
-    radius = 0.3  # trust region in scaled parameters
+    updated = jacobian is not None  # jac carries Broyden updates (or an earlier fit's sensitivities)
+    radius, rejected = 0.3, 0  # trust region in scaled parameters; rejected steps in a row
     for _ in range(max_iterations):
         if np.abs(r).max() <= tolerance:
             break
+        if rejected >= 2 and updated:
+            # the updated sensitivities no longer predict the model: take them afresh here
+            # (as MINPACK's hybrid method does when its Broyden updates fail)
+            progress("  two steps rejected: sensitivities taken again at the current point")
+            jac, updated, rejected, radius = forward_difference_jacobian(evaluate, s, r, step), False, 0, 0.1
         lo, hi = np.maximum(-s, -radius), np.minimum(1.0 - s, radius)
         ds = linearised_step(jac, r, lo, hi, objective)
         if np.linalg.norm(ds) < 1e-3:
             break  # the bounds or a stationary point stop the descent
         (r_new,) = evaluate([s + ds], "step")
         if not np.all(np.isfinite(r_new)):  # no model there (e.g. parts that no longer fit)
-            radius /= 4.0
+            radius, rejected = radius / 4.0, rejected + 1
             history[-1]["accepted"] = False
             continue
         jac += np.outer(r_new - r - jac @ ds, ds) / (ds @ ds)  # Broyden's rank-one update
+        updated = True
         if objective_value(r_new, objective) < objective_value(r, objective):
-            s, r, radius = s + ds, r_new, min(2.0 * radius, 0.5)
+            s, r, radius, rejected = s + ds, r_new, min(2.0 * radius, 0.5), 0
             history[-1]["accepted"] = True
         else:
-            radius /= 4.0
+            radius, rejected = radius / 4.0, rejected + 1
             history[-1]["accepted"] = False
     return LeastSquaresFit(lower + s * span, r, jac, history)
 

@@ -75,16 +75,40 @@ def test_least_squares_and_minimax_objectives():
 
 def test_a_step_where_no_model_exists_is_rejected():
     """r = x - 2 on [0, 1], but no model (NaN) above x = 0.7, as when the dimensions of a step
-    make no wheelset: the step is rejected and the trust region shrinks; the fit ends inside
-    the valid region, as close to the bound as the halving steps get, and does not abort."""
+    make no wheelset: the step is rejected and the trust region shrinks (after two rejections
+    the sensitivities are taken afresh, the forward difference then from the other side); the
+    fit ends inside the valid region, as close to its edge as the shrinking steps get, and does
+    not abort. With no model on either side of a finite-difference step it is a clear error."""
     def residual(x):
         return np.array([np.nan if x[0] > 0.7 else x[0] - 2.0])
 
     fit = gauss_newton(residual, [0.5], [0.0], [1.0], max_iterations=12, progress=lambda message: None)
     assert 0.6 < fit.x[0] <= 0.7
     assert any(e.get("accepted") is False for e in fit.history)
-    with pytest.raises(InputError, match="finite-difference step"):
-        gauss_newton(residual, [0.65], [0.0], [1.0], progress=lambda message: None)
+    with pytest.raises(InputError, match="either side of the finite-difference step"):
+        gauss_newton(lambda x: np.array([np.nan if abs(x[0] - 0.65) > 0.04 else x[0] - 2.0]), [0.65], [0.0],
+                     [1.0], progress=lambda message: None)
+
+
+def test_start_dimensions_from_an_earlier_fit(tmp_path):
+    """--start reads an earlier fit's report ("fitted_m") or a plain object; a name that is no
+    dimension, a value that is no number and a file that is no JSON are errors naming the file."""
+    from fe2modal.fit import read_start
+
+    report = tmp_path / "a.fit.json"
+    report.write_text(json.dumps({"fitted_m": {"web_thickness_rim": 0.03, "wheel_disc_band_width": 0.008}}))
+    assert read_start(report, WheelsetDimensions, BrakeDiscs) == {"web_thickness_rim": 0.03,
+                                                                  "wheel_disc_band_width": 0.008}
+    plain = tmp_path / "p.json"
+    plain.write_text('{"hub_length": 0.19}')
+    assert read_start(plain, WheelsetDimensions, BrakeDiscs) == {"hub_length": 0.19}
+    for text, message in (('{"arrangement": 1.0}', "'arrangement' is not a wheelset dimension"),
+                          ('{"web_offset": "thin"}', "web_offset = 'thin', expected a number"),
+                          ('[1, 2]', "expected a fit report"), ("{nope", "cannot read it as JSON")):
+        plain.write_text(text)
+        with pytest.raises(InputError, match=f"--start {plain}") as error:
+            read_start(plain, WheelsetDimensions, BrakeDiscs)
+        assert message in str(error.value)
 
 
 def test_modes_paired_by_type_not_index():

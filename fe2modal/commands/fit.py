@@ -8,8 +8,9 @@ from pathlib import Path
 import click
 
 from flexwheelset.errors import InputError
-from fe2modal.fit import (OBJECTIVES, TARGET_SETS, assumed_bounds, check_targets, fit_wheelset, parse_bound_items,
-                          parse_target_items, read_targets, report_text, resolve_parameters, write_report)
+from fe2modal.fit import (OBJECTIVES, TARGET_SETS, apply_values, assumed_bounds, check_targets, fit_wheelset,
+                          parse_bound_items, parse_target_items, read_start, read_targets, report_text,
+                          resolve_parameters, write_report)
 from fe2modal.mesh import BRAKE_DISC_ARRANGEMENTS, BrakeDiscs, WheelsetDimensions, write_inp
 
 # The dimensions varied unless --vary says otherwise: those that set the wheels' and the axle's
@@ -29,6 +30,9 @@ DEFAULT_VARY = ("web_thickness_rim", "web_thickness_hub", "rim_inner_diameter", 
               help="A target mode by type, e.g. '2nd bending=184.85' (repeatable; after --targets).")
 @click.option("--vary", multiple=True, metavar="NAME",
               help=f"Assumed dimension to fit (repeatable) [default: {', '.join(DEFAULT_VARY)}].")
+@click.option("--start", "start_file", type=click.Path(path_type=Path, dir_okay=False, exists=True), default=None,
+              help="Start from the dimensions of an earlier fit (its OUTPUT.fit.json) or of a JSON object "
+                   "{dimension: metres}; the others keep their defaults.")
 @click.option("--bound", "bound_items", multiple=True, metavar="NAME=LO,HI",
               help="Narrower bounds (m) for a varied dimension, inside its physical ones.")
 @click.option("--brake-discs", type=click.Choice(BRAKE_DISC_ARRANGEMENTS), default=BrakeDiscs.arrangement,
@@ -62,7 +66,7 @@ DEFAULT_VARY = ("web_thickness_rim", "web_thickness_hub", "rim_inner_diameter", 
 @click.option("--objective", type=click.Choice(OBJECTIVES), default="least-squares", show_default=True,
               help="Minimise the sum of squared residuals, or the largest one (minimax: every mode within "
                    "the narrowest band the dimensions allow).")
-def command(output, target_spec, target_items, vary, bound_items, brake_discs, profile, coarse_size,
+def command(output, target_spec, target_items, vary, start_file, bound_items, brake_discs, profile, coarse_size,
             coarse_rim_size, size, rim_size, solver, count, step, max_iterations, tolerance, fine_passes,
             fine_tolerance, jobs, objective):
     """CALIBRATE the parametric wheelset to target modal frequencies (FE model updating).
@@ -77,6 +81,8 @@ def command(output, target_spec, target_items, vary, bound_items, brake_discs, p
     if not output.suffix.lower() == ".inp":
         raise InputError(f"-o {output}: the fitted mesh is written as an ABAQUS/CalculiX deck (.inp)")
     dimensions, discs = WheelsetDimensions(), BrakeDiscs(brake_discs)
+    if start_file is not None:
+        dimensions, discs = apply_values(dimensions, discs, read_start(start_file, WheelsetDimensions, BrakeDiscs))
     start = {**dimensions.__dict__, **discs.__dict__}
     parameters = resolve_parameters([n.replace("-", "_") for n in vary] or DEFAULT_VARY, start,
                                     assumed_bounds(WheelsetDimensions, BrakeDiscs), parse_bound_items(bound_items))
