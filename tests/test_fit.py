@@ -12,7 +12,8 @@ from click.testing import CliRunner
 from fe2modal.cli import main
 from fe2modal.eigen import embedded
 from flexwheelset.errors import InputError
-from fe2modal.fit import (PAPER_TABLE_1, Parameter, check_targets, gauss_newton, mode_families, order_kept,
+from fe2modal.fit import (PAPER_TABLE_1, Parameter, WheelsetModel, check_targets, gauss_newton, mode_families,
+                          order_kept,
                           read_targets, relative_residuals, resolve_parameters)
 from fe2modal.mesh import PRESETS, BrakeDiscs, Preset, WheelsetDimensions
 from tests._meshing import hollow_cylinder_mesh
@@ -260,16 +261,8 @@ FAMILIES = ("1st bending", "2nd bending", "1st umbrella", "3rd bending", "2nd um
 
 
 @dataclass(frozen=True)
-class LinearStandIn:
-    """Stands in for fe2modal.fit.WheelsetModel (same constructor, same call)."""
-
-    dimensions: object
-    brake_discs: object
-    profile: str
-    size: float
-    rim_size: float | None
-    count: int
-    solver: str = "embedded"
+class LinearStandIn(WheelsetModel):
+    """Stands in for WheelsetModel (its constructor, another call)."""
 
     def __call__(self, values):
         import meshio
