@@ -13,8 +13,7 @@ from fe2modal.cli import main
 from fe2modal.eigen import embedded
 from flexwheelset.errors import InputError
 from fe2modal.fit import (PAPER_TABLE_1, Parameter, WheelsetModel, check_targets, gauss_newton, mode_families,
-                          order_kept,
-                          read_targets, relative_residuals, resolve_parameters)
+                          order_kept, read_targets, relative_residuals, resolve_parameters)
 from fe2modal.mesh import PRESETS, BrakeDiscs, Preset, WheelsetDimensions
 from tests._meshing import hollow_cylinder_mesh
 from tests.test_eigen import STEEL, timoshenko_free_free_hz
