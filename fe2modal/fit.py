@@ -438,14 +438,9 @@ class WheelsetModel:
     solver: str = "embedded"
 
     def __call__(self, values: dict[str, float]):
-        from fe2modal.mesh import build_wheelset
+        from fe2modal.mesh import WheelsetGeometryError, build_wheelset
 
         dims, discs = apply_values(self.dimensions, self.brake_discs, values)
-        try:
-            dims.check()
-            discs.check(dims)
-        except InputError as exc:
-            return InvalidGeometry(str(exc)), None
         for attempt in range(MESH_ATTEMPTS):  # gmsh fails on a few geometries at a given size
             shrink = MESH_SHRINK ** attempt
             try:
@@ -453,6 +448,8 @@ class WheelsetModel:
                                           rim_size=None if self.rim_size is None else self.rim_size * shrink,
                                           progress=lambda message: None, brake_discs=discs)
                 break
+            except WheelsetGeometryError as exc:
+                return InvalidGeometry(str(exc)), None
             except InputError as exc:
                 if "gmsh could not mesh" not in str(exc) or attempt == MESH_ATTEMPTS - 1:
                     raise

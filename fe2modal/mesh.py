@@ -115,6 +115,11 @@ from flexwheelset.outputs import write_text
 from flexwheelset.profiles import load_profile  # the tread profile is the one thing shared with the solver
 
 
+class WheelsetGeometryError(InputError):
+    """Dimensions that make no wheelset: parts out of order or overlapping, or a fillet that
+    does not fit between its edges (what `fe2modal fit` treats as a step to no model)."""
+
+
 def _dimension(default: float, help_text: str, assumed: tuple[float, float, str] | None = None):
     """A dimension field; `assumed` = (lower, upper, reason): no source gives the value, and
     these are the physical bounds within which `fe2modal fit` may change it (fe2modal/fit.py)."""
@@ -187,17 +192,20 @@ class WheelsetDimensions:
                  ("wheel_diameter", d.wheel_diameter)]
         for (name_a, a), (name_b, b) in zip(order, order[1:]):
             if not a < b:
-                raise InputError(f"--{name_a.replace('_', '-')} ({a}) must be smaller than "
+                raise WheelsetGeometryError(f"--{name_a.replace('_', '-')} ({a}) must be smaller than "
                                  f"--{name_b.replace('_', '-')} ({b})")
         if not d.axle_bore_diameter < d.axle_body_diameter <= d.wheel_seat_diameter:
-            raise InputError("--axle-body-diameter must lie between the bore and the wheel seat diameters")
+            raise WheelsetGeometryError("--axle-body-diameter must lie between the bore and the wheel seat "
+                                        "diameters")
         if min(d.web_thickness_rim, d.web_thickness_hub, d.hub_length, d.journal_length) <= 0:
-            raise InputError("web thicknesses, hub and journal lengths must be positive")
+            raise WheelsetGeometryError("web thicknesses, hub and journal lengths must be positive")
         seat_outer = d.tape_circle_distance / 2 + d.web_offset + d.hub_length / 2 + d.seat_overhang
         if seat_outer >= d.journal_centre_distance / 2 - d.journal_length / 2:
-            raise InputError("the wheel seat runs into the journal: increase --journal-centre-distance")
+            raise WheelsetGeometryError("the wheel seat runs into the journal: increase "
+                                        "--journal-centre-distance")
         if d.tape_circle_distance / 2 + d.web_offset - d.hub_length / 2 - d.seat_overhang - d.transition_length <= 0:
-            raise InputError("the wheels overlap at the axle centre: check --tape-circle-distance and --hub-length")
+            raise WheelsetGeometryError("the wheels overlap at the axle centre: check --tape-circle-distance "
+                                        "and --hub-length")
 
 
 BRAKE_DISC_ARRANGEMENTS = ("none", "axle", "wheel")
@@ -253,18 +261,18 @@ class BrakeDiscs:
             if not (d.hub_diameter + 2 * d.hub_fillet_radius < self.wheel_disc_inner_diameter
                     < self.wheel_disc_band_diameter < band_outer < self.wheel_disc_outer_diameter
                     < d.rim_inner_diameter - 2 * d.rim_fillet_radius):
-                raise InputError("wheel-mounted brake discs must lie on the straight part of the web, "
+                raise WheelsetGeometryError("wheel-mounted brake discs must lie on the straight part of the web, "
                                  "between the hub and rim fillets")
         if self.arrangement == "axle":
             seat_inner = (d.tape_circle_distance / 2 + d.web_offset - d.hub_length / 2 - d.seat_overhang
                           - d.transition_length)
             reach = max(abs(y) for y in self.axle_disc_positions) + self.axle_disc_hub_length / 2
             if reach >= seat_inner:
-                raise InputError("axle-mounted brake discs must sit on the axle body, inboard of the "
+                raise WheelsetGeometryError("axle-mounted brake discs must sit on the axle body, inboard of the "
                                  "wheel-seat transitions")
             if not (d.axle_body_diameter < self.axle_disc_hub_diameter < self.axle_disc_inner_diameter
                     < self.axle_disc_outer_diameter < d.rim_inner_diameter):
-                raise InputError("axle-mounted brake disc diameters out of order (axle body < hub < "
+                raise WheelsetGeometryError("axle-mounted brake disc diameters out of order (axle body < hub < "
                                  "friction ring inner < outer < rim bore)")
 
 
@@ -283,7 +291,21 @@ class Preset:
 # (fe2modal/fit.py, docs/model-updating.md): only assumed dimensions changed, each within its
 # bounds above, and its label says CALIBRATED: its frequencies match the targets because they
 # were fitted to them, they are no prediction of them.
-PRESETS: dict[str, Preset] = {}
+PRESETS: dict[str, Preset] = {
+    # The best minimax fit to Table 1 within the bounds (docs/model-updating.md): 19 assumed
+    # dimensions, rounded to 0.1 mm; each of the 8 modes within 6.9 % of Table 1, not the 5 %
+    # asked, which the bounds do not allow.
+    "paper-table1": Preset(
+        WheelsetDimensions(web_thickness_rim=0.0312, web_thickness_hub=0.0391, rim_inner_diameter=0.7786,
+                           axle_body_diameter=0.1886, axle_bore_diameter=0.0464, hub_diameter=0.2925,
+                           hub_length=0.1931, web_offset=0.0012, journal_centre_distance=2.022,
+                           hub_fillet_radius=0.0374, seat_overhang=0.0125, transition_length=0.103,
+                           wheel_seat_diameter=0.2066, dust_guard_diameter=0.163, journal_diameter=0.1332,
+                           journal_length=0.1898),
+        BrakeDiscs(wheel_disc_band_width=0.0085, wheel_disc_thickness=0.0244, wheel_disc_gap=0.019),
+        "fe2modal parametric wheelset (m), assumed dimensions CALIBRATED by fe2modal fit (minimax) to "
+        "Sun et al. 2024 Table 1 (not predicted): every mode within 6.9 %"),
+}
 
 
 def brake_disc_sections(d: WheelsetDimensions, discs: BrakeDiscs) -> list[list[tuple[float, float]]]:
@@ -416,7 +438,14 @@ def _add_face(outboard, tread, inboard, fillets: dict[int, float]) -> int:
     for k, (curve, end) in enumerate(edges):
         loop.append(curve)
         if end in fillets:
-            loop.append(occ.fillet2D(curve, edges[(k + 1) % len(edges)][0], fillets[end]))
+            try:
+                loop.append(occ.fillet2D(curve, edges[(k + 1) % len(edges)][0], fillets[end]))
+            except Exception:  # gmsh raises a bare Exception ("Could not compute fillet")
+                y, r = vertices[end]
+                raise WheelsetGeometryError(
+                    f"a fillet of radius {fillets[end] * 1000:.1f} mm does not fit the wheel section's corner at "
+                    f"r = {r * 1000:.1f} mm, y = {y * 1000:.1f} mm: an edge next to it is too short (check the "
+                    "fillet radii against the web, hub and rim dimensions)") from None
     return occ.addPlaneSurface([occ.addCurveLoop(loop)])
 
 
