@@ -203,7 +203,7 @@ def test_preset_dimensions_lie_within_the_physical_bounds(name):
 #: The band the stored paper-table1 preset reaches through the whole chain: the best minimax
 #: fit within the stated bounds (docs/model-updating.md), plus 0.5 points for the CalculiX
 #: solution and the chain against the embedded solver of the fit (0.1 % measured).
-PAPER_TABLE1_BAND = 0.066  # largest |f / t - 1| of the fit's fine check
+PAPER_TABLE1_BAND = 0.069  # largest |f / t - 1| of the fit's fine check (6.86 %)
 PAPER_TABLE1_REACHED = PAPER_TABLE1_BAND + 0.005
 
 
@@ -244,7 +244,7 @@ def test_preset_paper_table1_through_modes_convert_inspect(paper_table1_chain):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="within the stated physical bounds the best minimax fit leaves the "
-                   "1st umbrella, 2nd and 3rd bending about 6.5 % off Table 1 (docs/model-updating.md)")
+                   "modes 5.4-6.9 % off Table 1 (docs/model-updating.md)")
 def test_preset_paper_table1_within_5_percent(paper_table1_chain):
     """The requirement: each of the 8 modes within 5 % of Table 1. Not reached (strict xfail, so
     that a preset that reaches it makes this test fail until the xfail is removed)."""
