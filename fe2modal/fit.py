@@ -639,6 +639,12 @@ def report_paths(mesh_path: Path) -> dict[str, Path]:
             "modes": Path(f"{stem}.fit-modes.csv")}
 
 
+def fit_log_path(mesh_path: Path) -> Path:
+    """MESH.fit.log beside the fitted mesh MESH.inp: every line the fit printed, written as it
+    goes (what is left of a fit that stopped)."""
+    return Path(f"{mesh_path.with_suffix('')}.fit.log")
+
+
 def write_report(mesh_path: Path, fit: WheelsetFit) -> dict[str, Path]:
     """Write the fit's report files (report_paths) and return them."""
     paths = report_paths(mesh_path)

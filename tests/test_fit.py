@@ -312,6 +312,32 @@ class LinearStandIn(WheelsetModel):
         return sorted(listed, key=lambda e: e[1]), WheelsetMesh(tet, {}, {}, 1.0)
 
 
+@dataclass(frozen=True)
+class StoppingStandIn(LinearStandIn):
+    """LinearStandIn that fails as soon as the web thickness leaves its start value."""
+
+    def __call__(self, values):
+        if values["web_thickness_rim"] != STAND_IN_X0[0]:
+            raise RuntimeError("the solver died")
+        return super().__call__(values)
+
+
+def test_a_stopped_fit_leaves_its_log(monkeypatch, tmp_path):
+    """A fit that stops midway (here the model fails at the first finite difference) leaves
+    OUTPUT.fit.log with every line printed so far and the reason it stopped."""
+    import fe2modal.fit as fit_module
+
+    monkeypatch.setattr(fit_module, "WheelsetModel", StoppingStandIn)
+    out = tmp_path / "fitted.inp"
+    result = CliRunner().invoke(main, ["fit", "--target", "1st bending=95", "-o", str(out), "--vary",
+                                       STAND_IN_NAMES[0], "--vary", STAND_IN_NAMES[1], "--jobs", "1"])
+    assert result.exit_code != 0
+    log = (tmp_path / "fitted.fit.log").read_text()
+    assert "fine check: residuals" in log and "start: x = " in log
+    assert log.rstrip().endswith("stopped before the end: RuntimeError: the solver died")
+    assert not out.exists() and not (tmp_path / "fitted.fit.json").exists()
+
+
 @pytest.mark.parametrize("jobs", ["1", "2"])
 def test_fit_command_with_a_stand_in_model(monkeypatch, tmp_path, jobs):
     """The whole `fe2modal fit` path (coarse fit, fine check, fine/coarse correction, report
@@ -344,6 +370,7 @@ def test_fit_command_with_a_stand_in_model(monkeypatch, tmp_path, jobs):
     assert [float(d["from_mm"]) for d in dims] == pytest.approx([28.0, 65.0])
     assert "CALIBRATED" in out.read_text().splitlines()[1]
     assert "2nd umbrella" in result.output and "residual" in result.output
+    assert "coarse fit (pass 1" in (tmp_path / "fitted.fit.log").read_text()
     evaluations = [e for p in report["passes"][1:] for e in p["coarse_evaluations"]]
     assert len(evaluations) >= 3 and all(set(e) >= {"kind", "x", "residuals"} for e in evaluations)
     if jobs == "2":  # the same model solutions, in the same order, as in one process

@@ -9,8 +9,8 @@ import click
 
 from flexwheelset.errors import InputError
 from fe2modal.fit import (OBJECTIVES, TARGET_SETS, apply_values, assumed_bounds, check_targets, fit_wheelset,
-                          parse_bound_items, parse_target_items, read_start, read_targets, report_text,
-                          resolve_parameters, write_report)
+                          fit_log_path, parse_bound_items, parse_target_items, read_start, read_targets,
+                          report_text, resolve_parameters, write_report)
 from fe2modal.mesh import BRAKE_DISC_ARRANGEMENTS, BrakeDiscs, WheelsetDimensions, write_inp
 
 # The dimensions varied unless --vary says otherwise: those that set the wheels' and the axle's
@@ -88,12 +88,27 @@ def command(output, target_spec, target_items, vary, start_file, bound_items, br
                                     assumed_bounds(WheelsetDimensions, BrakeDiscs), parse_bound_items(bound_items))
     dimensions.check()
     discs.check(dimensions)
-    fit, wheelset = fit_wheelset(targets, parameters, dimensions, discs, profile, (coarse_size, coarse_rim_size),
-                                 (size, rim_size), count, solver, step, max_iterations, tolerance, fine_passes,
-                                 fine_tolerance, jobs, objective, progress=click.echo)
     output.parent.mkdir(parents=True, exist_ok=True)
+    log_path = fit_log_path(output)
+    # every model solution goes to the log as it comes, so that a fit that stops (an error, a
+    # kill, Ctrl-C) leaves its record and says where it stopped
+    with log_path.open("w") as log:
+        def progress(message):
+            click.echo(message)
+            log.write(message + "\n")
+            log.flush()
+
+        try:
+            fit, wheelset = fit_wheelset(targets, parameters, dimensions, discs, profile,
+                                         (coarse_size, coarse_rim_size), (size, rim_size), count, solver, step,
+                                         max_iterations, tolerance, fine_passes, fine_tolerance, jobs, objective,
+                                         progress=progress)
+        except BaseException as exc:
+            log.write(f"stopped before the end: {type(exc).__name__}: {exc}\n")
+            click.echo(f"fit stopped before the end; the model solutions so far are in {log_path}", err=True)
+            raise
     write_inp(output, wheelset, title="fe2modal parametric wheelset (m), dimensions CALIBRATED by fe2modal fit to "
                                       + ", ".join(f"{f} {hz:g} Hz" for f, hz in targets) + " (not predicted)")
     paths = write_report(output, fit)
     click.echo(report_text(fit))
-    click.echo(f"wrote {output}, {', '.join(str(p) for p in paths.values())}")
+    click.echo(f"wrote {output}, {', '.join(str(p) for p in paths.values())}, {log_path}")
