@@ -62,7 +62,8 @@ DEFAULT_VARY = ("web_thickness_rim", "web_thickness_hub", "rim_inner_diameter", 
               help="A fine check within this of every target ends the fit.")
 @click.option("--jobs", type=click.IntRange(1), default=os.cpu_count() or 1, show_default="the core count",
               help="Worker processes solving models side by side (the finite-difference sensitivities, "
-                   "a fine check with its coarse twin); each coarse model needs about 1-2 GiB.")
+                   "a fine check with its coarse twin); a coarse model needs about 2.5 GiB, the fine one (default "
+                   "--size) about 5 GiB.")
 @click.option("--objective", type=click.Choice(OBJECTIVES), default="least-squares", show_default=True,
               help="Minimise the sum of squared residuals, or the largest one (minimax: every mode within "
                    "the narrowest band the dimensions allow).")
