@@ -376,18 +376,16 @@ def gauss_newton(residual: Callable[[np.ndarray], np.ndarray], x0, lower, upper,
         if np.linalg.norm(ds) < 1e-3:
             break  # the bounds or a stationary point stop the descent
         (r_new,) = evaluate([s + ds], "step")
-        if not np.all(np.isfinite(r_new)):  # no model there (e.g. parts that no longer fit)
-            radius, rejected = radius / 4.0, rejected + 1
-            history[-1]["accepted"] = False
-            continue
-        jac += np.outer(r_new - r - jac @ ds, ds) / (ds @ ds)  # Broyden's rank-one update
-        updated = True
-        if objective_value(r_new, objective) < objective_value(r, objective):
+        modelled = bool(np.all(np.isfinite(r_new)))  # NaN: no model there (parts that no longer fit)
+        if modelled:
+            jac += np.outer(r_new - r - jac @ ds, ds) / (ds @ ds)  # Broyden's rank-one update
+            updated = True
+        accepted = modelled and objective_value(r_new, objective) < objective_value(r, objective)
+        history[-1]["accepted"] = accepted
+        if accepted:
             s, r, radius, rejected = s + ds, r_new, min(2.0 * radius, 0.5), 0
-            history[-1]["accepted"] = True
         else:
             radius, rejected = radius / 4.0, rejected + 1
-            history[-1]["accepted"] = False
     return LeastSquaresFit(lower + s * span, r, jac, history)
 
 

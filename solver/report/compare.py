@@ -357,13 +357,18 @@ def compare_runs(results_list, labels=None, wheels=None, window=(None, None)) ->
     return Comparison(runs=runs, window=span, wheels=compared, notes=notes)
 
 
+def run_body_file(run: RunWindow) -> str | None:
+    """The flexible-body file a run was made with, if it is still there (None otherwise)."""
+    body = run.results.case.get("resolved", {}).get("wheelset", {}).get("body")
+    return body if body and Path(body).is_file() else None
+
+
 def whirl_marks(run: RunWindow) -> list[tuple[str, float]]:
     """The whirl frequencies (label, Hz) of a flexible run's wheelset at its speed, seen
     from the ground (solver.flexible.campbell, the body file's Campbell data); empty for a
     rigid run or when its body file is gone."""
-    body = run.results.case.get("resolved", {}).get("wheelset", {}).get("body")
-    if run.wheelset_model == "rigid" or not body or not Path(body).is_file() \
-            or not math.isfinite(run.speed_kmh):
+    body = run_body_file(run)
+    if run.wheelset_model == "rigid" or body is None or not math.isfinite(run.speed_kmh):
         return []
     from solver.flexible.campbell import body_campbell
 

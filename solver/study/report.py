@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from flexwheelset.errors import InputError
-from solver.report.compare import QUANTITIES, compare_runs, whirl_marks
+from solver.report.compare import QUANTITIES, compare_runs, run_body_file, whirl_marks
 from solver.report.metrics import excitation_frequency_hz, harmonic_excitations
 from solver.report.output import STATISTICS, rounded, write_text
 from solver.study.findings import Spread, evaluate_findings
@@ -308,9 +308,9 @@ def _campbell_diagram(cases):
     flexible run whose body file is still there)."""
     from solver.flexible.campbell import body_campbell
 
-    bodies = [run.results.case["resolved"]["wheelset"].get("body") for case in cases
-              for run in case.comparison.runs if run.wheelset_model == "flexible"]
-    bodies = [body for body in bodies if body and Path(body).is_file()]
+    bodies = [run_body_file(run) for case in cases for run in case.comparison.runs
+              if run.wheelset_model == "flexible"]
+    bodies = [body for body in bodies if body is not None]
     return body_campbell(bodies[0], np.arange(0.0, 401.0, 25.0)) if bodies else None
 
 
@@ -324,10 +324,9 @@ def short_wave_spectra(cases, whirl: dict) -> list[dict]:
     for case in _first_realisations(cases, "short-wave"):
         spectra = case.comparison.wheels[0].spectra
         flexible = [r for r in case.comparison.runs if r.wheelset_model != "rigid"]
-        body = (flexible[0].results.case["resolved"]["wheelset"].get("body")
-                if flexible else None)
+        body = run_body_file(flexible[0]) if flexible else None
         at_rest = []
-        if body and Path(body).is_file():
+        if body is not None:
             from flexwheelset.body import read_body
 
             at_rest = [float(f) for f in read_body(body).frequencies_hz]
