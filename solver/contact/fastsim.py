@@ -28,9 +28,10 @@ theory, not of the discretisation.
 import numpy as np
 from numba import njit
 
+from solver.contact._scratch import scratch
 from solver.contact.kalker import kalker_coefficients
 
-N_STRIPS = 20  # even: the strips pair up about the centre line
+N_STRIPS = 20
 N_ELEMENTS = 20
 
 
@@ -45,7 +46,7 @@ def fastsim_flexibilities(a, b, G, nu):
             np.pi * a * np.sqrt(a / b) / (4.0 * c23 * G))
 
 
-# fastmath: the element loop fuses multiply-adds, 20-25 % faster, results equal to 1e-13
+# fastmath: the element loop fuses multiply-adds and runs over the strips in SIMD lanes
 @njit(cache=True, fastmath=True)
 def fastsim(xi_x, xi_y, spin, a, b, normal_force, mu, G, nu):
     """Creep forces on the wheel by FASTSIM (Kalker 1982), see the module docstring.
@@ -63,68 +64,63 @@ def fastsim(xi_x, xi_y, spin, a, b, normal_force, mu, G, nu):
     inv_l3 = 1.0 / L3
     dy = 2.0 * b / N_STRIPS
     n = N_ELEMENTS
+    # Per strip j at y_j: c_j = 1 - y_j^2/b^2, half length a_j = a sqrt(c_j), element length,
+    # the rigid slip along x per unit step (constant along the strip), and the marching state.
+    y = scratch(N_STRIPS)
+    c = scratch(N_STRIPS)
+    half_length = scratch(N_STRIPS)
+    dx = scratch(N_STRIPS)
+    slip_x = scratch(N_STRIPS)
+    x_previous = scratch(N_STRIPS)
+    px = scratch(N_STRIPS)
+    py = scratch(N_STRIPS)
+    fx = scratch(N_STRIPS)
+    fy = scratch(N_STRIPS)
+    mz = scratch(N_STRIPS)
     # Midpoint sum of the parabolic pressure on this grid: per strip
     # (4/3) a_j c_j (1 + 1/(2 n^2)) with c_j = 1 - y_j^2/b^2, so that sum(p dA) = N exactly.
     pressure_sum = 0.0
     for j in range(N_STRIPS):
-        y = -b + (j + 0.5) * dy
-        c = 1.0 - (y / b) ** 2
-        pressure_sum += 4.0 / 3.0 * a * np.sqrt(c) * c * (1.0 + 0.5 / (n * n)) * dy
-    p_max = normal_force / pressure_sum
-    fx = 0.0
-    fy = 0.0
-    mz = 0.0
+        y[j] = -b + (j + 0.5) * dy
+        c[j] = 1.0 - (y[j] / b) ** 2
+        half_length[j] = a * np.sqrt(c[j])
+        dx[j] = 2.0 * half_length[j] / n
+        slip_x[j] = xi_x * inv_l1 - spin * y[j] * inv_l3
+        x_previous[j] = half_length[j]  # the leading edge, free of traction
+        px[j] = py[j] = fx[j] = fy[j] = mz[j] = 0.0
+        pressure_sum += 4.0 / 3.0 * half_length[j] * c[j] * (1.0 + 0.5 / (n * n)) * dy
+    bound_scale = mu * normal_force / pressure_sum  # mu p_max
+    slip_y = xi_y * inv_l2
+    half_spin = 0.5 * spin * inv_l3
     inv_a2 = 1.0 / (a * a)
-    # The strips at y and -y have the same length and traction bound: march each such pair
-    # together (two independent recurrences, which also keeps the processor busy).
-    for j in range(N_STRIPS // 2):
-        y = -b + (j + 0.5) * dy
-        c = 1.0 - (y / b) ** 2
-        half_length = a * np.sqrt(c)
-        dx = 2.0 * half_length / n
-        # Rigid slip per unit step: constant along the strip for px, the spin part of py
-        # integrates x (precomputed factors keep divisions out of the element loop).
-        slip_x_common = xi_x * inv_l1
-        slip_x_spin = spin * y * inv_l3
-        slip_x_neg = slip_x_common - slip_x_spin  # strip at y (< 0)
-        slip_x_pos = slip_x_common + slip_x_spin  # strip at -y
-        slip_y = xi_y * inv_l2
-        half_spin = 0.5 * spin * inv_l3
-        bound_scale = mu * p_max
-        fx_neg = fy_neg = mz_neg = fx_pos = fy_pos = mz_pos = 0.0
-        px_neg = py_neg = px_pos = py_pos = 0.0
-        x_previous = half_length  # the leading edge, free of traction
-        for k in range(n):
+    # March every strip from its leading edge rearwards, all strips at once: each strip is a
+    # serial recurrence (the traction of an element is that of the one before plus the slip),
+    # the strips are independent, so the inner loop over them runs in SIMD lanes.
+    for k in range(n):
+        for j in range(N_STRIPS):
             # Tractions live at the element centres (midpoint rule, exact for the linear
             # adhesion traction); the step from the previous centre integrates the rigid slip.
-            x = half_length - (k + 0.5) * dx
-            step = x_previous - x
-            spin_step = half_spin * (x_previous * x_previous - x * x)
-            px_neg -= step * slip_x_neg
-            px_pos -= step * slip_x_pos
-            py_neg -= step * slip_y + spin_step
-            py_pos -= step * slip_y + spin_step
-            x_previous = x
-            bound = bound_scale * (c - x * x * inv_a2)
-            bound_squared = bound * bound
-            magnitude_squared = px_neg * px_neg + py_neg * py_neg
-            if magnitude_squared > bound_squared:  # slip: traction at the bound
-                scale = bound / np.sqrt(magnitude_squared)
-                px_neg *= scale
-                py_neg *= scale
-            magnitude_squared = px_pos * px_pos + py_pos * py_pos
-            if magnitude_squared > bound_squared:
-                scale = bound / np.sqrt(magnitude_squared)
-                px_pos *= scale
-                py_pos *= scale
-            fx_neg += px_neg
-            fy_neg += py_neg
-            mz_neg += x * py_neg - y * px_neg
-            fx_pos += px_pos
-            fy_pos += py_pos
-            mz_pos += x * py_pos + y * px_pos
-        element_area = dx * dy
-        fx += (fx_neg + fx_pos) * element_area
-        fy += (fy_neg + fy_pos) * element_area
-        mz += (mz_neg + mz_pos) * element_area
-    return fx, fy, mz
+            x = half_length[j] - (k + 0.5) * dx[j]
+            step = x_previous[j] - x
+            p_x = px[j] - step * slip_x[j]
+            p_y = py[j] - (step * slip_y + half_spin * (x_previous[j] * x_previous[j] - x * x))
+            x_previous[j] = x
+            bound = bound_scale * (c[j] - x * x * inv_a2)
+            # slip: the traction is clipped to the bound (a select, not a branch, so that
+            # the lanes stay in step)
+            magnitude = np.sqrt(max(p_x * p_x + p_y * p_y, 1e-300))
+            scale = min(1.0, bound / magnitude)
+            p_x *= scale
+            p_y *= scale
+            px[j] = p_x
+            py[j] = p_y
+            fx[j] += p_x
+            fy[j] += p_y
+            mz[j] += x * p_y - y[j] * p_x
+    force_x = force_y = moment_z = 0.0
+    for j in range(N_STRIPS):
+        element_area = dx[j] * dy
+        force_x += fx[j] * element_area
+        force_y += fy[j] * element_area
+        moment_z += mz[j] * element_area
+    return force_x, force_y, moment_z

@@ -320,12 +320,14 @@ def rail_height(rail, y0, dy, y):
     Returns
     -------
     (float, float, bool)
-        Height (m), slope dz/dy, and whether ``y`` lies on the table.
+        Height (m), slope dz/dy, and whether ``y`` lies on the table (off it, the height and
+        slope are those of the nearest table interval, extended).
     """
     t = (y - y0) / dy
     k = int(np.floor(t))
-    if k < 0 or k >= rail.shape[0] - 1:
-        return 0.0, 0.0, False
+    on_rail = 0 <= k < rail.shape[0] - 1
+    # clamped rather than branched, so that the coarse scan runs in SIMD lanes
+    k = min(max(k, 0), rail.shape[0] - 2)
     u = t - k
     z0, z1 = rail[k, R_Z], rail[k + 1, R_Z]
     m0, m1 = rail[k, R_SLOPE] * dy, rail[k + 1, R_SLOPE] * dy
@@ -333,7 +335,7 @@ def rail_height(rail, y0, dy, y):
     z = ((2 * u3 - 3 * u2 + 1) * z0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * z1
          + (u3 - u2) * m1)
     slope = (1.0 - u) * rail[k, R_SLOPE] + u * rail[k + 1, R_SLOPE]
-    return z, slope, True
+    return z, slope, on_rail
 
 
 @njit(cache=True, inline="always")
@@ -394,11 +396,20 @@ def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, r
         y_w = (1.0 - u) * wheel[k, W_YW] + u * wheel[k + 1, W_YW]
         inv = normal_scale(g)
     axle_y = wheel_y0 + kf * wheel_dy - centre_y
-    s = -g * frame[FR_K]
-    if s > 1.0:
-        s = 1.0
-    elif s < -1.0:
-        s = -1.0
+    gap, px, py, pz, ny, nz = surface_point(r, g, inv, axle_y, frame, rail, rail_y0, rail_dy)
+    return gap, px, py, pz, ny, nz, r, y_w, inv
+
+
+@njit(cache=True, inline="always")
+def surface_point(r, g, inv, axle_y, frame, rail, rail_y0, rail_dy):
+    """Contact-candidate point of the wheel's rolling circle of radius ``r`` and slope ``g``
+    (normal scale ``inv``) at axle coordinate ``axle_y`` from the tape circle, and its gap.
+
+    The part of ``candidate_point`` after the wheel table; free of branches, so that a loop
+    over samples (``coarse_gaps``) runs in SIMD lanes. Returns (gap, px, py, pz, ny, nz) as
+    ``candidate_point``.
+    """
+    s = min(max(-g * frame[FR_K], -1.0), 1.0)
     c = np.sqrt(1.0 - s * s)
     sin_t = s * frame[FR_COS_BETA] + c * frame[FR_SIN_BETA]
     cos_t = c * frame[FR_COS_BETA] - s * frame[FR_SIN_BETA]
@@ -412,10 +423,20 @@ def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, r
     ny = -(a3 * sin_t - a4 * g - a5 * cos_t) * inv
     nz = -(a6 * sin_t - a7 * g - a8 * cos_t) * inv
     zr, _, on_rail = rail_height(rail, rail_y0, rail_dy, py - frame[FR_RAIL_DY])
-    if not on_rail or nz <= 0.0:
-        return 1.0, px, py, pz, ny, nz, r, y_w, inv
     gap = (pz - zr - frame[FR_RAIL_DZ]) * nz
-    return gap, px, py, pz, ny, nz, r, y_w, inv
+    return (gap if on_rail and nz > 0.0 else 1.0), px, py, pz, ny, nz
+
+
+@njit(cache=True)
+def coarse_gaps(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k_lo, stride,
+                coarse, n_coarse):
+    """Gaps of the wheel samples k_lo, k_lo + stride, ... (``n_coarse`` of them) into ``coarse``:
+    the coarse scan of ``search_wheel``, the gaps of ``candidate_point`` at whole samples."""
+    for j in range(n_coarse):
+        k = k_lo + j * stride
+        axle_y = wheel_y0 + float(k) * wheel_dy - centre_y
+        coarse[j] = surface_point(wheel[k, W_RADIUS], wheel[k, W_SLOPE], wheel[k, W_NORMAL_SCALE],
+                                  axle_y, frame, rail, rail_y0, rail_dy)[0]
 
 
 # Columns of a patch row found by ``search_wheel``: P_KF sample index of the gap minimum,
@@ -803,9 +824,8 @@ def search_wheel(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail
     n_coarse = 0
     if k_hi > k_lo:
         n_coarse = (k_hi - k_lo) // stride + 1
-    for j in range(n_coarse):
-        coarse[j] = _gap(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy,
-                         float(k_lo + j * stride))
+    coarse_gaps(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k_lo, stride,
+                coarse, n_coarse)
     n_found = 0
     best_gap, best_kf = 1.0, -1.0
     j_best = -1
