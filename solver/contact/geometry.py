@@ -25,6 +25,7 @@ from numba import njit
 from scipy.interpolate import CubicHermiteSpline
 
 from flexwheelset.errors import InputError
+from solver.contact._scratch import scratch
 from flexwheelset.profiles._rail_frame import crossing, inclined_gauge_point
 
 # Depth below the rail top kept for contact: the S1002 flange is 28 mm high and touches the
@@ -405,10 +406,18 @@ def surface_point(r, g, inv, axle_y, frame, rail, rail_y0, rail_dy):
     """Contact-candidate point of the wheel's rolling circle of radius ``r`` and slope ``g``
     (normal scale ``inv``) at axle coordinate ``axle_y`` from the tape circle, and its gap.
 
-    The part of ``candidate_point`` after the wheel table; free of branches, so that a loop
-    over samples (``coarse_gaps``) runs in SIMD lanes. Returns (gap, px, py, pz, ny, nz) as
-    ``candidate_point``.
+    The part of ``candidate_point`` after the wheel table: ``wheel_point`` and
+    ``gap_to_rail``. Returns (gap, px, py, pz, ny, nz) as ``candidate_point``.
     """
+    px, py, pz, ny, nz = wheel_point(r, g, inv, axle_y, frame)
+    return gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy), px, py, pz, ny, nz
+
+
+@njit(cache=True, inline="always")
+def wheel_point(r, g, inv, axle_y, frame):
+    """Track-frame point (px, py, pz) and rail normal (ny, nz) of the contact candidate on the
+    rolling circle of radius ``r``, slope ``g`` and normal scale ``inv`` (paper eq. 6).
+    Free of branches and table look-ups, so that a loop over samples runs in SIMD lanes."""
     s = min(max(-g * frame[FR_K], -1.0), 1.0)
     c = np.sqrt(1.0 - s * s)
     sin_t = s * frame[FR_COS_BETA] + c * frame[FR_SIN_BETA]
@@ -422,21 +431,44 @@ def surface_point(r, g, inv, axle_y, frame, rail, rail_y0, rail_dy):
     pz = frame[FR_C + 2] + a6 * bx + a7 * by + a8 * bz
     ny = -(a3 * sin_t - a4 * g - a5 * cos_t) * inv
     nz = -(a6 * sin_t - a7 * g - a8 * cos_t) * inv
+    return px, py, pz, ny, nz
+
+
+@njit(cache=True, inline="always")
+def gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy):
+    """Gap (m) along the normal of a wheel point at (py, pz) with normal height nz above the
+    displaced rail; +1.0 off the rail table or where the normal does not point up."""
     zr, _, on_rail = rail_height(rail, rail_y0, rail_dy, py - frame[FR_RAIL_DY])
     gap = (pz - zr - frame[FR_RAIL_DZ]) * nz
-    return (gap if on_rail and nz > 0.0 else 1.0), px, py, pz, ny, nz
+    return gap if on_rail and nz > 0.0 else 1.0
 
 
-@njit(cache=True)
+# Samples the coarse scan takes per block (``coarse_gaps``).
+COARSE_BLOCK = 32
+
+
+@njit(cache=True, fastmath=True)
 def coarse_gaps(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k_lo, stride,
                 coarse, n_coarse):
     """Gaps of the wheel samples k_lo, k_lo + stride, ... (``n_coarse`` of them) into ``coarse``:
-    the coarse scan of ``search_wheel``, the gaps of ``candidate_point`` at whole samples."""
-    for j in range(n_coarse):
-        k = k_lo + j * stride
-        axle_y = wheel_y0 + float(k) * wheel_dy - centre_y
-        coarse[j] = surface_point(wheel[k, W_RADIUS], wheel[k, W_SLOPE], wheel[k, W_NORMAL_SCALE],
-                                  axle_y, frame, rail, rail_y0, rail_dy)[0]
+    the coarse scan of ``search_wheel``, the gaps of ``candidate_point`` at whole samples.
+
+    In blocks: the samples' rows are copied out of the table, their points computed in SIMD
+    lanes (``wheel_point``), then looked up on the rail one by one (``gap_to_rail``).
+    """
+    r, g, inv = scratch(COARSE_BLOCK), scratch(COARSE_BLOCK), scratch(COARSE_BLOCK)
+    axle_y, py, pz, nz = (scratch(COARSE_BLOCK), scratch(COARSE_BLOCK), scratch(COARSE_BLOCK),
+                          scratch(COARSE_BLOCK))
+    for first in range(0, n_coarse, COARSE_BLOCK):
+        m = min(COARSE_BLOCK, n_coarse - first)
+        for j in range(m):
+            k = k_lo + (first + j) * stride
+            r[j], g[j], inv[j] = wheel[k, W_RADIUS], wheel[k, W_SLOPE], wheel[k, W_NORMAL_SCALE]
+            axle_y[j] = wheel_y0 + float(k) * wheel_dy - centre_y
+        for j in range(m):
+            _, py[j], pz[j], _, nz[j] = wheel_point(r[j], g[j], inv[j], axle_y[j], frame)
+        for j in range(m):
+            coarse[first + j] = gap_to_rail(py[j], pz[j], nz[j], frame, rail, rail_y0, rail_dy)
 
 
 # Columns of a patch row found by ``search_wheel``: P_KF sample index of the gap minimum,
