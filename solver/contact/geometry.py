@@ -270,7 +270,7 @@ FR_RAIL_DY, FR_RAIL_DZ = 15, 16  # rail displacement (irregularity), m
 N_FRAME = 17
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def set_frame(frame, centre, roll, yaw, rail_dy, rail_dz):
     """Fill a wheel's frame row: where its tape circle is and how it is turned.
 
@@ -447,7 +447,7 @@ def gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy):
 COARSE_BLOCK = 32
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, _nrt=False)
 def coarse_gaps(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k_lo, stride,
                 coarse, n_coarse):
     """Gaps of the wheel samples k_lo, k_lo + stride, ... (``n_coarse`` of them) into ``coarse``:
@@ -810,7 +810,7 @@ def share_merged_overlaps(patches, n_found):
         patches[m, P_RIGHT] = min(max(patches[m, P_RIGHT], 2.0), 400.0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def search_wheel(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, stride,
                  coarse, patches):
     """Every contact patch of one wheel on its rail: the local minima of the gap with overlap.
@@ -917,7 +917,7 @@ def search_wheel(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail
     return n_found, best_gap, best_kf
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def separation_across(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy,
                       kf, left, right, lateral, separation):
     """Undeformed separation of wheel and rail across a patch, for non-Hertzian contact.

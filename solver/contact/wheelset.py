@@ -264,7 +264,7 @@ def _touch_design_position(tables, params):
             return
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _place_wheel_frames(tables, params, pose, rails, elastic):
     """Fill both wheels' frame rows from the wheelset pose, rail displacements and elastic state.
 
@@ -289,7 +289,7 @@ def _place_wheel_frames(tables, params, pose, rails, elastic):
                   rails[i, 1] + params[PA_RAIL_Z0 + i])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def wheel_gaps(tables, params, pose, rails, elastic, gaps):
     """Smallest gap of each wheel to its rail (m, negative = overlap), for kinematic solutions.
 
@@ -321,7 +321,7 @@ def wheel_gaps(tables, params, pose, rails, elastic, gaps):
         patches[i, 0, P_GAP] = best_gap
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def evaluate_wheelset(tables, params, pose, velocity, rails, elastic, out):
     """Contact patches and forces of both wheels of a wheelset (contracts.md).
 

@@ -95,7 +95,7 @@ class FlexibleWheels(NamedTuple):
 
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def elastic_contact_inputs(wheels, w, x, xdot, elastic):
     """The contact kernel's ``elastic`` rows of wheelset w (docs/contracts.md).
 
@@ -215,7 +215,7 @@ def elastic_contact_inputs(wheels, w, x, xdot, elastic):
             state[S_VELOCITY + i] = row[E_VELOCITY + i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def add_contact_modal_forces(wheels, w, x, contact, speed, modal_force):
     """Add the generalized modal forces of wheelset w's contact patches (paper eq. 22).
 
@@ -265,7 +265,7 @@ def add_contact_modal_forces(wheels, w, x, contact, speed, modal_force):
                               rolling, creepage)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def elastic_creepages(rates, angle, side_sign, speed, out):
     """The elastic part of a patch's creepages, formed as the kernel forms the creepages
     (solver.contact.wheelset): out (3,) = longitudinal and lateral (contact plane: x along

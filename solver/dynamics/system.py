@@ -34,7 +34,7 @@ from solver.contact.wheelset import (F_ACTIVE, F_FX, F_FY, F_FZ, F_NORMAL, F_PX,
                                      F_YW, evaluate_wheelset)
 from solver.dynamics.flexible import add_contact_modal_forces, elastic_contact_inputs
 from solver.dynamics.integrators.base import register_problem
-from solver.dynamics.integrators.common import PART_ALL, PART_COUPLING
+from solver.dynamics.integrators.common import PART_ALL, PART_COUPLING, copy_into
 from solver.flexible.ffrf import (ffrf_mass_matrix, ffrf_quadratic_velocity, modal_elastic_force,
                                  standing_mass_matrix, standing_quadratic_velocity)
 from solver.flexible.markers import add_journal_modal_force, add_journal_motion
@@ -188,7 +188,7 @@ def vehicle_motion(profile, t):
     return distance + speeds[k - 1] * (t - times[k - 1]), speeds[k - 1], 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _fill_frame(track_table, s, speed, track, rotation, frame):
     """Trajectory frame at arc length s (m) into ``frame`` (a row of SystemData.frames);
     track (work, T_* fields) and rotation (3, 3) are scratch."""
@@ -208,7 +208,7 @@ def _fill_frame(track_table, s, speed, track, rotation, frame):
                            frame[FR_OMEGA:FR_OMEGA + 3])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _update_frames(data, s_ref, speed, q):
     """Fill the trajectory frames of all bodies and of the reference (last row)."""
     nb = data.body_start.shape[0]
@@ -229,7 +229,7 @@ def _cross(a, b, out):
     out[2] = a[0] * b[1] - a[1] * b[0]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _body_point(body_start, body_wheelset, body_height, body, c, q, v, position, velocity,
                 rotation, rotation_rate):
     """Position and velocity (frame of the body) of the attachment point c (m) of ``body``,
@@ -260,7 +260,7 @@ def _body_point(body_start, body_wheelset, body_height, body, c, q, v, position,
     velocity[2] = v[st + 2] + rotation_rate[0] * c[1] - rotation_rate[1] * c[0]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _relative_frame(fa, fb, rab, delta):
     """Rotation R_ab = R_a^T R_b of the trajectory frame fb (a row of SystemData.frames) into
     fa, and the origin of fb in fa (m): delta = R_a^T (X_b - X_a)."""
@@ -278,7 +278,7 @@ def _relative_frame(fa, fb, rab, delta):
     # the heights of the frame origins are in body_height; both frames sit on the track
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def element_kinematics(elements, journals, body_start, body_wheelset, body_height, frames, e,
                        q, v, rab, out):
     """Relative motion of element e (of ``elements``, a ForceElements), frame of body a, into
@@ -313,7 +313,7 @@ def element_kinematics(elements, journals, body_start, body_wheelset, body_heigh
     out[2, 2] = rb[2] - ra[2] + 0.5 * (rab[1, 0] - rab[0, 1])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _add_body_force(body_start, body_wheelset, body, force_vec, moment, lever, sign,
                     generalized):
     """Add sign (F, c x F + M) to the generalized forces of ``body`` (small rotations, eq. 13);
@@ -332,7 +332,7 @@ def _add_body_force(body_start, body_wheelset, body, force_vec, moment, lever, s
     generalized[st + 5] += sign * mz
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _suspension_forces(elements, journals, body_start, body_wheelset, body_height, frames,
                        tau, q, v, rab, work, generalized):
     """All force elements' generalized forces, added to ``generalized``; tau (s): time since
@@ -360,7 +360,7 @@ def _suspension_forces(elements, journals, body_start, body_wheelset, body_heigh
         add_journal_modal_force(journals, e, 0, body_start, a, q, fa, ma, -1.0, generalized)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _inertia_and_frame_forces(ffrf, frame, load, gravity, st, q, v, speed, acceleration, part,
                               generalized, mass, work_vector, work_matrix, work_rotation):
     """Of one body (its FfrfBody ``ffrf``, trajectory frame row, constant load (6,), first
@@ -409,7 +409,7 @@ def _inertia_and_frame_forces(ffrf, frame, load, gravity, st, q, v, speed, accel
         generalized[st + i] += load[i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def wheelset_contact(contact_tables, contact_params, flexible, irregularity_table, frame,
                      w, st, end, rail_start, rail_params, q, v, speed, pose, vel, rails,
                      elastic, out, generalized):
@@ -472,7 +472,7 @@ def wheelset_contact(contact_tables, contact_params, flexible, irregularity_tabl
     generalized[st + 5] += mz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _contact_forces(data, w, q, v, speed, generalized):
     """`wheelset_contact` of wheelset w with its SystemData arrays (the one place that picks
     them out; passing SystemData itself to every helper would reference-count each of its
@@ -487,7 +487,7 @@ def _contact_forces(data, w, q, v, speed, generalized):
                      generalized)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def evaluate_system(data, t, q, v, part, force, mass):
     """Generalized forces f(t, x, x') and (PART_ALL) the mass matrix M(x) of the vehicle.
 
@@ -524,7 +524,7 @@ def evaluate_system(data, t, q, v, part, force, mass):
                                 mass)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _record_event(data, t, kind, wheel):
     k = data.event_count[0]
     if k < data.events.shape[0]:
@@ -534,7 +534,7 @@ def _record_event(data, t, kind, wheel):
         data.event_count[0] = k + 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def record_contact(data, t, q, v):
     """Contact of every wheelset at the state (t, q, v) into contact_out, for the results."""
     n_total = q.shape[0]
@@ -545,7 +545,7 @@ def record_contact(data, t, q, v):
         _contact_forces(data, w, q, v, speed, force)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def record_sample(data, t, q, v):
     """Contact at (t, q, v) (`record_contact`) and the state into the next row of
     data.samples. A full buffer records nothing but still counts the sample, so that the run
@@ -557,13 +557,13 @@ def record_sample(data, t, q, v):
         return
     record_contact(data, t, q, v)
     samples.time[k] = t
-    samples.contact[k] = data.contact_out
-    samples.coordinates[k] = q
-    samples.velocities[k] = v
-    samples.elastic[k] = data.flexible.state
+    copy_into(data.contact_out, samples.contact[k])
+    copy_into(q, samples.coordinates[k])
+    copy_into(v, samples.velocities[k])
+    copy_into(data.flexible.state, samples.elastic[k])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def commit_system(data, t, q, v):
     """After an accepted step: series dampers advanced, lift-off and derailment recorded from
     the contact of the step's last force evaluation (its final Newton iterate; not evaluated

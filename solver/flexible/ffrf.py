@@ -146,7 +146,7 @@ def prepare_ffrf(body, n_modes: int | None = None, damping_ratio: float | None =
 # Invariants of the deformed body (Shabana eqs. 5.110-5.116, written with C and E)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def deformed_coupling(body, q, out):
     """Coupling of the deformed body: out[b, c, k] = int rho u_bar_b Phi_ck = C[b, c, k] + sum_l E[l, k, b, c] q_l.
 
@@ -162,7 +162,7 @@ def deformed_coupling(body, q, out):
                 out[b, c, k] = value
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def deformed_inertia(body, q, cq, out):
     """Inertia tensor about the frame origin of the deformed body, int rho (|u_bar|^2 I - u_bar u_bar^T).
 
@@ -181,7 +181,7 @@ def deformed_inertia(body, q, cq, out):
         out[i, i] += trace
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ffrf_body_mass_matrix(body, q, out):
     """Mass matrix M_bar(q) in the body-frame quasi-velocities w = [v, omega, q_dot].
 
@@ -229,7 +229,7 @@ def ffrf_body_mass_matrix(body, q, out):
             out[6 + k, 6 + m] = body.modal_mass[k, m]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def ffrf_body_quadratic_velocity(body, q, v, omega, qdot, out):
     """Quadratic velocity vector Q_bar_v(q, w) in the body-frame quasi-velocities.
 
@@ -324,7 +324,7 @@ def ffrf_body_quadratic_velocity(body, q, v, omega, qdot, out):
         out[6 + k] = -(transport + centrifugal + 2.0 * coriolis)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def modal_elastic_force(body, q, qdot, spin, out):
     """Elastic and damping forces of the modes, -(K + spin^2 K_G) q - D q_dot.
 
@@ -345,7 +345,7 @@ def modal_elastic_force(body, q, qdot, spin, out):
 # Wheelset coordinates [R, phi, theta, psi, q], A = Rz(psi) Rx(phi) Ry(theta)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rotation_matrix(phi, theta, psi, out):
     """Orientation A = Rz(psi) Rx(phi) Ry(theta) (docs/user-guide.md, Conventions): roll phi, spin theta,
     yaw psi in rad; out (3, 3) written, body frame -> inertial frame."""
@@ -368,7 +368,7 @@ def rotation_matrix(phi, theta, psi, out):
     out[2, 2] = a20 * st + a22 * ct
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def angular_velocity_matrix(phi, theta, out):
     """G_bar with omega_body = G_bar [phi_dot, theta_dot, psi_dot] for A = Rz(psi) Rx(phi) Ry(theta)
     (the matrix of paper eq. 10 for this angle order); phi, theta in rad; out (3, 3) written."""
@@ -385,7 +385,7 @@ def angular_velocity_matrix(phi, theta, out):
     out[2, 2] = ct * cf
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def ffrf_mass_matrix(body, x, a, g, out):
     """Mass matrix (6 + n) x (6 + n) of the wheelset coordinates x = [R (3), phi, theta, psi, q].
 
@@ -416,7 +416,7 @@ def ffrf_mass_matrix(body, x, a, g, out):
             out[i, 3 + j] = r0 * g[0, j] + r1 * g[1, j] + r2 * g[2, j]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def ffrf_quadratic_velocity(body, x, xdot, a, g, out):
     """Quadratic velocity vector (6 + n,) of the wheelset coordinates x = [R, phi, theta, psi, q].
 
@@ -489,7 +489,7 @@ def _standing_coordinates(x, frame, rigid):
     frame[4] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def standing_mass_matrix(body, x, a, g, out):
     """Mass matrix (6 + n) x (6 + n) of the wheelset coordinates x with the deformation standing
     in the yaw-roll frame (see above; `ffrf_mass_matrix` for the arguments): the FFRF one at
@@ -515,7 +515,7 @@ def standing_mass_matrix(body, x, a, g, out):
                 out[i, j] -= block[i, j]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def standing_quadratic_velocity(body, x, xdot, a, g, out):
     """Quadratic velocity vector (6 + n,) with the deformation standing in the yaw-roll frame
     (see above; `ffrf_quadratic_velocity` for the arguments), the terms as in

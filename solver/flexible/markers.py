@@ -122,7 +122,7 @@ def bind_journals(journals: Journals | None, levers: np.ndarray, on_flexible: np
                           bool(rotating), np.zeros((4, 3)))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def add_journal_motion(binding, e, end, body_start, body, q, v, position, velocity, rotation,
                        rotation_rate):
     """Add the elastic motion of end ``end`` (0: a, 1: b) of element e when it is bound to a
@@ -168,7 +168,7 @@ def add_journal_motion(binding, e, end, body_start, body, q, v, position, veloci
         rotation_rate[i] += rate[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def add_journal_modal_force(binding, e, end, body_start, body, q, force, moment, sign,
                             generalized):
     """Add sign Q = sign (Phi^T S^T F + Psi^T S^T P (M + c x F)) to the modal generalized forces

@@ -346,7 +346,7 @@ def hermite(y0, y1, m0, m1, t, h):
     return value, slope
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def grid_cell(s_first, ds, n, s):
     """Index i and fraction t of s in the uniform grid s_first + i ds (extrapolating at ends)."""
     i = int(np.floor((s - s_first) / ds))
@@ -354,7 +354,7 @@ def grid_cell(s_first, ds, n, s):
     return i, (s - s_first) / ds - i
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def track_at(table, s, out):
     """Fill ``out[N_TRACK_FIELDS]`` with the track state at arc length s (m).
 
@@ -376,7 +376,7 @@ def track_at(table, s, out):
     out[T_S] = s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def track_rotation(heading, cant_angle, A):
     """Fill A (3, 3) with A_t = Rz(heading) Rx(cant_angle): track frame to global (paper eq. 1)."""
     cz, sz = np.cos(heading), np.sin(heading)
@@ -386,7 +386,7 @@ def track_rotation(heading, cant_angle, A):
     A[2, 0], A[2, 1], A[2, 2] = 0.0, sx, cx
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def track_angular_velocity(curvature, cant_angle, cant_angle_ds, speed, omega):
     """Angular velocity (rad/s) of the track frame moving at ``speed`` (m/s) along s, in the
     track frame's own axes: A_t^T (heading_dot e_z + phi_dot Rz e_x) =

@@ -42,7 +42,7 @@ P_ROD_K, P_ROD_C, P_ROD_LENGTH = 0, 1, 2
 N_ELEMENT_PARAMS = 9
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def blow_off_force(rate, c1, knee, c2):
     """Force (N, resisting) of a piecewise-linear damper at elongation rate ``rate`` (m/s).
 
@@ -55,7 +55,7 @@ def blow_off_force(rate, c1, knee, c2):
     return np.sign(rate) * (c1 * knee + c2 * (speed - knee))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def series_damper_rate(stretch, elongation, tau, c1, knee, c2, k_series):
     """Damper elongation rate of a damper in series with a spring (Maxwell element).
 
@@ -76,7 +76,7 @@ def series_damper_rate(stretch, elongation, tau, c1, knee, c2, k_series):
     return (drive - sign * knee * (c1 - c2)) / (c2 + k_series * tau)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def element_force(kind, p, d, w, rotation, rotation_rate, elongation, tau, force, moment):
     """Force and moment ON BODY b of one element, frame of body a.
 

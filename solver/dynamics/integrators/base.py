@@ -40,13 +40,13 @@ def register_problem(data_class, evaluate, commit):
     def matches(data):
         return isinstance(data, types.BaseNamedTuple) and data.instance_class is data_class
 
-    @overload(evaluate_problem, jit_options={"cache": True})
+    @overload(evaluate_problem, jit_options={"cache": True}, inline="always")
     def _evaluate(data, t, q, v, part, force, mass):
         if matches(data):
             return lambda data, t, q, v, part, force, mass: evaluate(data, t, q, v, part,
                                                                       force, mass)
 
-    @overload(commit_problem, jit_options={"cache": True})
+    @overload(commit_problem, jit_options={"cache": True}, inline="always")
     def _commit(data, t, q, v):
         if matches(data):
             return lambda data, t, q, v: commit(data, t, q, v)

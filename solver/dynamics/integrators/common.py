@@ -16,7 +16,19 @@ PART_COUPLING = -1
 # part >= 0: only the block-local forces of block ``part`` (a wheelset's contact forces).
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def copy_into(source, target):
+    """target[...] = source, element by element, for C-contiguous arrays of the same size.
+
+    numba's slice assignment may copy through a temporary (when it cannot rule out overlap),
+    an allocation that the per-step functions, compiled without numba's runtime, must not make.
+    """
+    flat_source, flat_target = source.reshape(source.size), target.reshape(target.size)
+    for i in range(flat_source.size):
+        flat_target[i] = flat_source[i]
+
+
+@njit(cache=True, _nrt=False)
 def lu_factor(a, pivots):
     """LU factorisation with partial pivoting, in place (Golub & Van Loan, alg. 3.4.1).
 
@@ -50,7 +62,7 @@ def lu_factor(a, pivots):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def lu_solve(lu, pivots, b):
     """Solve A x = b in place (b becomes x) with the factors from `lu_factor`."""
     n = lu.shape[0]
@@ -81,7 +93,7 @@ def _increment(x, step):
     return (x + d) - x
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def force_jacobian(data, t, q, v, alpha, fd_step, block_start, block_size,
                    jac, f0, f1, mass_scratch, q_work, v_work):
     """Finite-difference Jacobian of the generalized forces, paper eqs. 26-27.
@@ -100,8 +112,8 @@ def force_jacobian(data, t, q, v, alpha, fd_step, block_start, block_size,
     jac: float64[n, n] out; f0, f1, mass_scratch, q_work, v_work: scratch arrays.
     """
     n = q.shape[0]
-    q_work[:] = q
-    v_work[:] = v
+    copy_into(q, q_work)
+    copy_into(v, v_work)
     evaluate_problem(data, t, q_work, v_work, PART_COUPLING, f0, mass_scratch)
     for j in range(n):
         d = _increment(q[j], fd_step[j])
@@ -127,7 +139,7 @@ def force_jacobian(data, t, q, v, alpha, fd_step, block_start, block_size,
             v_work[j] = v[j]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def solve_acceleration(data, t, q, v, acc, force, mass, pivots):
     """acc = M(q)^-1 f(t, q, v): the explicit form of the equations of motion.
 
@@ -136,6 +148,6 @@ def solve_acceleration(data, t, q, v, acc, force, mass, pivots):
     evaluate_problem(data, t, q, v, PART_ALL, force, mass)
     if not lu_factor(mass, pivots):
         return False
-    acc[:] = force
+    copy_into(force, acc)
     lu_solve(mass, pivots, acc)
     return True

@@ -22,8 +22,8 @@ from numba import njit
 from solver.dynamics.integrators.base import (STEP_NEWTON_FAILED, STEP_OK, STEP_SINGULAR,
                                                STEP_STOPPED, Integrator, Problem,
                                                commit_problem, evaluate_problem)
-from solver.dynamics.integrators.common import (PART_ALL, force_jacobian, lu_factor, lu_solve,
-                                                solve_acceleration)
+from solver.dynamics.integrators.common import (PART_ALL, copy_into, force_jacobian, lu_factor,
+                                                lu_solve, solve_acceleration)
 
 
 def chung_hulbert_parameters(rho_inf: float):
@@ -37,7 +37,7 @@ def chung_hulbert_parameters(rho_inf: float):
     return am, af, beta, gamma
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _newmark(q, v, a, a_new, h, beta, gamma, q_new, v_new):
     """Newmark position and velocity at t + h from the accelerations at t and t + h."""
     for i in range(q.shape[0]):
@@ -45,14 +45,14 @@ def _newmark(q, v, a, a_new, h, beta, gamma, q_new, v_new):
         v_new[i] = v[i] + h * ((1.0 - gamma) * a[i] + gamma * a_new[i])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _blend(x_new, x_old, weight_old, out):
     """out = (1 - weight_old) x_new + weight_old x_old."""
     for i in range(x_new.shape[0]):
         out[i] = (1.0 - weight_old) * x_new[i] + weight_old * x_old[i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h, fd_step, block_start,
                     block_size, matrix, pivots, force, f1, work_mass, q_work, v_work):
     """Iteration matrix (1 - am) M - (1 - af) beta h^2 (K + alpha C), factorised in place."""
@@ -68,7 +68,7 @@ def _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h, fd_step, block_s
     return lu_factor(matrix, pivots)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_start,
             block_size, matrix, pivots, matrix_valid, counters, work, work_mass):
     """Newton iterations for a_{n+1} (in work[0]); returns (status, converged, rebuilt)."""
@@ -119,7 +119,7 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
     return STEP_OK, False, rebuilt
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
                               newton, fd_step, scale, block_start, block_size,
                               matrix, pivots, matrix_valid, counters, work, work_mass):
@@ -148,7 +148,7 @@ def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
         if status == STEP_OK and not converged and not rebuilt:
             # the kept matrix was too old for this step: retry it once with a fresh one
             matrix_valid[0] = False
-            a_new[:] = a
+            copy_into(a, a_new)
             status, converged, rebuilt = _newton(data, t, h, q, v, a, coefficients,
                                                  newton, fd_step, scale, block_start,
                                                  block_size, matrix, pivots, matrix_valid,
@@ -160,10 +160,10 @@ def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
                 return STEP_NEWTON_FAILED, step, t
             counters[3] += 1  # accepted as it is (see GeneralizedAlpha.advance)
         _newmark(q, v, a, a_new, h, beta, gamma, q_new, v_new)
-        q[:] = q_new
-        v[:] = v_new
-        a_previous[:] = a
-        a[:] = a_new
+        copy_into(q_new, q)
+        copy_into(v_new, v)
+        copy_into(a, a_previous)
+        copy_into(a_new, a)
         t += h
         counters[0] += 1
         if commit_problem(data, t, q, v):
