@@ -11,6 +11,11 @@ exact here. numba keeps the switch for this very comparison
 builds its runtime, so this must run before anything is compiled or loaded from the cache.
 ``FLEXWHEELSET_ATOMIC_REFCOUNTS=1`` keeps numba's default (for code that does use threads).
 
+The functions a time step runs (the forces, the contact kernel, the step itself) go further:
+they allocate nothing, so they are compiled without numba's runtime (``_nrt=False``) and keep
+no reference counts at all; the suspension forces of that car took 8.5 us with plain counts
+and 2.0 us without (docs/benchmarks-speed.md). The plain counts still serve everything else.
+
 Importing numba takes about 1 s, which commands such as ``solve --help`` and ``solve summary``
 never need: solver.runtime.configure sets the switch when numba loads its runtime module
 (`switch_when_numba_loads`), or at once when numba is already imported.
