@@ -25,8 +25,8 @@ from numba import njit
 from scipy.interpolate import CubicHermiteSpline
 
 from flexwheelset.errors import InputError
-from solver.contact._scratch import scratch
 from flexwheelset.profiles._rail_frame import crossing, inclined_gauge_point
+from solver.contact._scratch import scratch
 
 # Depth below the rail top kept for contact: the S1002 flange is 28 mm high and touches the
 # gauge corner at most about 20 mm below the top of the rail.
