@@ -327,7 +327,7 @@ def rail_height(rail, y0, dy, y):
     t = (y - y0) / dy
     k = int(np.floor(t))
     on_rail = 0 <= k < rail.shape[0] - 1
-    # clamped rather than branched, so that the coarse scan runs in SIMD lanes
+    # clamped rather than branched: the caller selects by on_rail (``gap_to_rail``)
     k = min(max(k, 0), rail.shape[0] - 2)
     u = t - k
     z0, z1 = rail[k, R_Z], rail[k + 1, R_Z]
@@ -397,20 +397,9 @@ def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, r
         y_w = (1.0 - u) * wheel[k, W_YW] + u * wheel[k + 1, W_YW]
         inv = normal_scale(g)
     axle_y = wheel_y0 + kf * wheel_dy - centre_y
-    gap, px, py, pz, ny, nz = surface_point(r, g, inv, axle_y, frame, rail, rail_y0, rail_dy)
-    return gap, px, py, pz, ny, nz, r, y_w, inv
-
-
-@njit(cache=True, inline="always")
-def surface_point(r, g, inv, axle_y, frame, rail, rail_y0, rail_dy):
-    """Contact-candidate point of the wheel's rolling circle of radius ``r`` and slope ``g``
-    (normal scale ``inv``) at axle coordinate ``axle_y`` from the tape circle, and its gap.
-
-    The part of ``candidate_point`` after the wheel table: ``wheel_point`` and
-    ``gap_to_rail``. Returns (gap, px, py, pz, ny, nz) as ``candidate_point``.
-    """
     px, py, pz, ny, nz = wheel_point(r, g, inv, axle_y, frame)
-    return gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy), px, py, pz, ny, nz
+    gap = gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy)
+    return gap, px, py, pz, ny, nz, r, y_w, inv
 
 
 @njit(cache=True, inline="always")
