@@ -94,7 +94,10 @@ def test_lu_solves_a_block_sparse_matrix_like_numpy():
     LAPACK (numpy.linalg.solve) on a vehicle-like matrix: diagonal blocks of 6
     coupled only through a few off-block entries, most entries exactly zero, and a pivot
     that needs a row exchange. Tolerance 1e-12 relative: the condition number is about 1e3,
-    round-off 1e-16."""
+    round-off 1e-16. The factors, kept transposed, are LAPACK's (scipy.linalg.lu_factor,
+    the same partial pivoting) to the same tolerance."""
+    import scipy.linalg
+
     from solver.dynamics.integrators.common import lu_factor, lu_solve
 
     rng = np.random.default_rng(5)
@@ -108,5 +111,8 @@ def test_lu_solves_a_block_sparse_matrix_like_numpy():
     lu, pivots, x = a.copy(), np.zeros(n, dtype=np.int64), b.copy()
     assert lu_factor(lu, pivots)
     assert np.count_nonzero(lu) < n * n / 2  # the factors keep most zeros
+    lapack, lapack_pivots = scipy.linalg.lu_factor(a)
+    assert np.array_equal(pivots, lapack_pivots)
+    np.testing.assert_allclose(lu.T, lapack, rtol=1e-12, atol=1e-14)
     lu_solve(lu, pivots, x)
     assert x == pytest.approx(np.linalg.solve(a, b), rel=1e-12, abs=1e-14)

@@ -13,7 +13,7 @@ import pytest
 
 from solver.dynamics.bodies import rigid_ffrf_body
 from solver.dynamics.system import vehicle_motion
-from solver.flexible.ffrf import ffrf_mass_matrix, ffrf_quadratic_velocity
+from solver.flexible.ffrf import ffrf_inertia
 from solver.track.layout import GRAVITY, unbalanced_lateral_acceleration
 
 
@@ -28,7 +28,8 @@ def test_distance_under_a_speed_profile():
 def test_rigid_body_mass_matrix_is_mass_and_principal_inertia():
     body = rigid_ffrf_body(1850.0, (967.0, 123.0, 967.0))
     mass = np.zeros((6, 6))
-    ffrf_mass_matrix(body, np.zeros(6), np.zeros((3, 3)), np.zeros((3, 3)), mass)
+    ffrf_inertia(body, np.zeros(6), np.zeros(6), np.zeros((3, 3)), np.zeros((3, 3)), mass,
+                 np.zeros(6), True)
     assert mass == pytest.approx(np.diag([1850.0] * 3 + [967.0, 123.0, 967.0]), abs=1e-9)
 
 
@@ -41,7 +42,7 @@ def test_spinning_yawing_wheelset_feels_the_gyroscopic_roll_moment():
     x[4] = 0.3  # any spin angle
     xdot = np.array([0.0, 0.0, 0.0, 0.0, spin, yaw_rate])
     qv = np.zeros(6)
-    ffrf_quadratic_velocity(body, x, xdot, np.zeros((3, 3)), np.zeros((3, 3)), qv)
+    ffrf_inertia(body, x, xdot, np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((0, 0)), qv, False)
     assert qv[3] == pytest.approx(iyy * spin * yaw_rate, rel=1e-9)
     assert qv[5] == pytest.approx(0.0, abs=1e-9)
 

@@ -14,8 +14,7 @@ from scipy.integrate import solve_ivp
 from rotor_bodies import invariants_of_cloud, point_cloud, two_disc_rotor
 from flexwheelset.errors import InputError
 from solver.flexible.campbell import held_spin_modal_matrix, held_spin_modal_rates
-from solver.flexible.ffrf import (angular_velocity_matrix, ffrf_mass_matrix, ffrf_quadratic_velocity,
-                                  jacobi_integral, modal_elastic_force, prepare_ffrf, rotation_matrix)
+from solver.flexible.ffrf import (angular_velocity_matrix, ffrf_inertia, jacobi_integral, modal_elastic_force, prepare_ffrf, rotation_matrix)
 
 
 def euler_rotation(angles):
@@ -87,7 +86,7 @@ def test_kinetic_energy_equals_point_cloud(skewed_cloud):
     for _ in range(5):
         x = np.concatenate([rng.standard_normal(6), 0.05 * rng.standard_normal(n)])
         xdot = np.concatenate([rng.standard_normal(3), [0.5, 80.0, -0.3], rng.standard_normal(n)])
-        ffrf_mass_matrix(body, x, a, g, M)
+        ffrf_inertia(body, x, xdot, a, g, M, np.zeros(6 + n), True)
         _, v = cloud_state(skewed_cloud, x, xdot)
         reference = 0.5 * np.sum(skewed_cloud[1] * np.sum(v * v, axis=1))
         assert 0.5 * xdot @ M @ xdot == pytest.approx(reference, rel=1e-9)
@@ -124,8 +123,7 @@ def test_equations_of_motion_equal_point_cloud_inertia_forces(skewed_cloud):
             e[j] = 1e-6
             jacobian = (cloud_positions(skewed_cloud, x + e) - cloud_positions(skewed_cloud, x - e)) / 2e-6
             reference[j] = np.sum(masses * jacobian * r_ddot)
-        ffrf_mass_matrix(body, x, a, g, M)
-        ffrf_quadratic_velocity(body, x, xdot, a, g, Q)
+        ffrf_inertia(body, x, xdot, a, g, M, Q, True)
         np.testing.assert_allclose(M @ xddot - Q, reference, atol=1e-6 * np.abs(reference).max())
 
 
@@ -143,8 +141,7 @@ def test_free_body_conserves_energy_momentum_and_angular_momentum(skewed_cloud):
 
     def rhs(t, state):
         x, xdot = state[:6 + n], state[6 + n:]
-        ffrf_mass_matrix(body, x, a, g, M)
-        ffrf_quadratic_velocity(body, x, xdot, a, g, Q)
+        ffrf_inertia(body, x, xdot, a, g, M, Q, True)
         modal_elastic_force(body, x[6:], xdot[6:], xdot[4], F)
         Q[6:] += F
         return np.concatenate([xdot, np.linalg.solve(M, Q)])

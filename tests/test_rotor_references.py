@@ -24,7 +24,7 @@ from scipy.integrate import quad
 from rotor_bodies import (STEEL_DENSITY, STEEL_E, Disc, ground_frame_whirl_hz, rotor_body, shaft_with_discs, slender_shaft,
                           two_disc_rotor)
 from solver.flexible.campbell import WhirlBasis, campbell_diagram
-from solver.flexible.ffrf import ffrf_mass_matrix, ffrf_quadratic_velocity, modal_elastic_force, prepare_ffrf
+from solver.flexible.ffrf import ffrf_inertia, modal_elastic_force, prepare_ffrf
 from solver.flexible.grid import contact_elastic_state, prepare_grid
 
 I_POLAR, I_DIAMETRAL = 45.0, 25.0  # the discs of rotor_bodies.two_disc_rotor, kg m^2
@@ -186,8 +186,7 @@ def _tapped_free_flight(body, grid, state, dt, steps, signal):
             else:
                 trial[:] = state + (dt if stage == 3 else 0.5 * dt) * stages[stage - 1]
             x, xdot = trial[:size], trial[size:]
-            ffrf_mass_matrix(body, x, a, g, mass)
-            ffrf_quadratic_velocity(body, x, xdot, a, g, forces)
+            ffrf_inertia(body, x, xdot, a, g, mass, forces, True)
             modal_elastic_force(body, x[6:], xdot[6:], xdot[4], modal)
             forces[6:] += modal
             stages[stage, :size] = xdot

@@ -24,8 +24,7 @@ from solver.dynamics.case import RunCase
 from solver.dynamics.integrators.common import PART_ALL
 from solver.dynamics.run import prepare_run
 from solver.dynamics.system import evaluate_system
-from solver.flexible.ffrf import (modal_elastic_force, prepare_ffrf, standing_mass_matrix,
-                                  standing_quadratic_velocity)
+from solver.flexible.ffrf import modal_elastic_force, prepare_ffrf, standing_inertia
 from tests.test_flexible_run import _case
 
 
@@ -83,7 +82,7 @@ def test_nonrotating_campbell_of_the_reference_wheelset_is_its_fe_frequencies(bo
 def test_the_standing_model_conserves_its_energy():
     """The free two-disc rotor, undamped, spinning at 100 rad/s while it rolls, yaws and
     vibrates in all its modes: integrated from the standing model's M(x) and quadratic
-    velocity vector (solver.flexible.ffrf.standing_*), its energy 1/2 x_dot^T M x_dot +
+    velocity vector (solver.flexible.ffrf.standing_inertia), its energy 1/2 x_dot^T M x_dot +
     1/2 q^T K q stays constant to 1e-7 of itself over 0.05 s (RK45 at rtol 1e-10; a quadratic
     velocity vector inconsistent with M, e.g. one spin term kept, drifts by percent)."""
     _, rotor = two_disc_rotor(n_modes=5)
@@ -94,8 +93,7 @@ def test_the_standing_model_conserves_its_energy():
 
     def rates(_, y):
         x, xdot = y[:size], y[size:]
-        standing_mass_matrix(body, x, a, g, mass)
-        standing_quadratic_velocity(body, x, xdot, a, g, qv)
+        standing_inertia(body, x, xdot, a, g, mass, qv, True)
         modal_elastic_force(body, x[6:], xdot[6:], xdot[4], elastic)
         force = qv.copy()
         force[6:] += elastic
@@ -103,7 +101,7 @@ def test_the_standing_model_conserves_its_energy():
 
     def energy(y):
         x, xdot = y[:size], y[size:]
-        standing_mass_matrix(body, x, a, g, mass)
+        standing_inertia(body, x, xdot, a, g, mass, qv, True)
         return 0.5 * xdot @ mass @ xdot + 0.5 * np.sum(body.modal_stiffness * x[6:] ** 2)
 
     x0 = np.r_[0.0, 0.0, 0.0, 0.01, 0.3, -0.02, 1e-3 * np.arange(1, 6)]

@@ -76,6 +76,14 @@ def _coordinate_kind(index, is_wheelset):
     return "spin" if (index == 4 and is_wheelset) else "rotation"
 
 
+def _mass_blocks(start, ndof, track_ndof):
+    """(first coordinate, size) of each body's block of the mass matrix and of each
+    co-running track's (diagonal, solver.track.co_running.add_rail_masses)."""
+    blocks = [(first, n) for first, n in zip(start, ndof)]
+    blocks += [(first + n, k) for first, n, k in zip(start, ndof, track_ndof) if k > 0]
+    return np.array(blocks, dtype=np.int64).reshape(-1, 2)
+
+
 def assemble(vehicle: Vehicle, contact, track_table, irregularity_table, speed_profile,
              s_start=0.0, wheelset_bodies=None, derailment_wheel_y=-0.050,
              gravity=GRAVITY, wheel_grids=None, journals=None,
@@ -192,14 +200,14 @@ def assemble(vehicle: Vehicle, contact, track_table, irregularity_table, speed_p
                         np.zeros(1, dtype=np.int64)),
         work_track=np.zeros(N_TRACK_FIELDS),
         work_vector=np.zeros((4, max(n_total, int(ndof.max())))),
-        work_matrix=np.zeros((int(ndof.max()), int(ndof.max()))),
         work_rotation=np.zeros((4, 3, 3)), work_element=np.zeros((17, 3)))
     data.scalars[S_START] = s_start
     data.scalars[S_GRAVITY] = gravity
     data.scalars[S_DERAILMENT_Y] = derailment_wheel_y
     problem = Problem(evaluate_system, commit_system, data, fd_step=np.array(fd_step),
                       scale=np.array(scale), block_start=start[data.ws_body].copy(),
-                      block_size=(ndof + track_ndof)[data.ws_body].copy())
+                      block_size=(ndof + track_ndof)[data.ws_body].copy(),
+                      mass_blocks=_mass_blocks(start, ndof, track_ndof))
     q0 = np.zeros(n_total)
     v0 = np.zeros(n_total)
     speed0 = float(speed_profile[1][0])

@@ -4,7 +4,7 @@ The equations of motion M(x) x'' = f(t, x, x') of all bodies in trajectory coord
 (solver.dynamics.bodies), with f the sum of
 - the quadratic velocity vector of each body (gyroscopic, Coriolis; FFRF, paper eq. 18) and
   the modal elastic forces of a flexible wheelset (with the deformation standing in the
-  yaw-roll frame, model "flexible-nonrotating": solver.flexible.ffrf.standing_mass_matrix);
+  yaw-roll frame, model "flexible-nonrotating": solver.flexible.ffrf.standing_inertia);
 - gravity and the inertial force of the moving trajectory frame, m (g - a_frame) resolved in
   the canted track frame: a_frame = (dV/dt, V^2 kappa cos phi_t, -V^2 kappa sin phi_t) for
   curvature kappa and cant angle phi_t (solver.track.layout conventions); the Coriolis forces
@@ -35,8 +35,7 @@ from solver.contact.wheelset import (F_ACTIVE, F_FX, F_FY, F_FZ, F_NORMAL, F_PX,
 from solver.dynamics.flexible import add_contact_modal_forces, elastic_contact_inputs
 from solver.dynamics.integrators.base import register_problem
 from solver.dynamics.integrators.common import PART_ALL, PART_COUPLING, copy_into
-from solver.flexible.ffrf import (ffrf_mass_matrix, ffrf_quadratic_velocity, modal_elastic_force,
-                                 standing_mass_matrix, standing_quadratic_velocity)
+from solver.flexible.ffrf import ffrf_inertia, modal_elastic_force, standing_inertia
 from solver.flexible.markers import add_journal_modal_force, add_journal_motion
 from solver.track.co_running import (RAIL_Y, RAIL_Z, add_rail_masses, add_rail_support_forces,
                                      wheel_track_start)
@@ -161,7 +160,6 @@ class SystemData(NamedTuple):
     samples: tuple
     work_track: np.ndarray
     work_vector: np.ndarray
-    work_matrix: np.ndarray
     work_rotation: np.ndarray
     work_element: np.ndarray
 
@@ -362,7 +360,7 @@ def _suspension_forces(elements, journals, body_start, body_wheelset, body_heigh
 
 @njit(cache=True, _nrt=False)
 def _inertia_and_frame_forces(ffrf, frame, load, gravity, st, q, v, speed, acceleration, part,
-                              generalized, mass, work_vector, work_matrix, work_rotation):
+                              generalized, mass, work_vector, work_rotation):
     """Of one body (its FfrfBody ``ffrf``, trajectory frame row, constant load (6,), first
     coordinate st): mass matrix block (PART_ALL), quadratic velocity vector, modal elastic
     forces, gravity (m/s^2), the trajectory frame's inertial force and the constant load."""
@@ -371,25 +369,17 @@ def _inertia_and_frame_forces(ffrf, frame, load, gravity, st, q, v, speed, accel
     rates = work_vector[0, :n]
     qv = work_vector[1, :n]
     a, g = work_rotation[2], work_rotation[3]
-    if part == PART_ALL:
-        block = work_matrix[:n, :n]
-        if ffrf.rotating:
-            ffrf_mass_matrix(ffrf, x, a, g, block)
-        else:
-            standing_mass_matrix(ffrf, x, a, g, block)
-        for i in range(n):
-            for j in range(n):
-                mass[st + i, st + j] = block[i, j]
     # absolute rates: the frame moves at V and turns (gyroscopic moment of the spinning axle)
     for i in range(n):
         rates[i] = v[st + i]
     rates[0] += speed
     rates[3] += frame[FR_OMEGA]
     rates[5] += frame[FR_OMEGA + 2]
+    block = mass[st:st + n, st:st + n]
     if ffrf.rotating:
-        ffrf_quadratic_velocity(ffrf, x, rates, a, g, qv)
+        ffrf_inertia(ffrf, x, rates, a, g, block, qv, part == PART_ALL)
     else:
-        standing_quadratic_velocity(ffrf, x, rates, a, g, qv)
+        standing_inertia(ffrf, x, rates, a, g, block, qv, part == PART_ALL)
     for i in range(n):
         generalized[st + i] += qv[i]
     if n > 6:
@@ -509,8 +499,7 @@ def evaluate_system(data, t, q, v, part, force, mass):
         for body in range(data.body_start.shape[0]):
             _inertia_and_frame_forces(data.bodies[body], data.frames[body], data.body_load[body],
                                       gravity, data.body_start[body], q, v, speed, acceleration,
-                                      part, force, mass, data.work_vector, data.work_matrix,
-                                      data.work_rotation)
+                                      part, force, mass, data.work_vector, data.work_rotation)
         _suspension_forces(data.elements, data.journals, data.body_start, data.body_wheelset,
                            data.body_height, data.frames, t - data.scalars[S_T_COMMIT], q, v,
                            data.work_rotation[1], data.work_element, force)

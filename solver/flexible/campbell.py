@@ -23,7 +23,7 @@ rotor) has omega_r = omega_0 -+ Omega and omega_g = omega_0 for both: a ground-f
 exactly +-f_spin would mean the Coriolis term is missing.
 
 A body whose deformation stands in its yaw-roll frame (FfrfBody.rotating False, the wheelset
-model "flexible-nonrotating", solver.flexible.ffrf.standing_mass_matrix) is linearised in its
+model "flexible-nonrotating", solver.flexible.ffrf.standing_inertia) is linearised in its
 wheelset coordinates x = [R, roll, spin, yaw, q] instead (`linearised_standing_spin`): its modes
 do not turn, so their frequencies are seen from the ground as they are (no h Omega).
 """
@@ -37,8 +37,7 @@ import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
 from solver.flexible.ffrf import (FfrfBody, ffrf_body_mass_matrix, ffrf_body_quadratic_velocity,
-                                 modal_elastic_force, standing_mass_matrix,
-                                 standing_quadratic_velocity)
+                                 modal_elastic_force, standing_inertia)
 
 #: Two modes of the same circumferential harmonic closer than this (relative) are one bending
 #: pair: mesh asymmetry splits a pair of an axisymmetric wheelset by far less, distinct modes of
@@ -109,7 +108,8 @@ def _standing_forces(body: FfrfBody, x: np.ndarray, xdot: np.ndarray) -> np.ndar
     """Quadratic velocity vector and undamped modal elastic forces (6 + n,) of the free body
     whose deformation stands in the yaw-roll frame, at wheelset coordinates x and rates xdot."""
     out, modal = np.zeros(x.shape[0]), np.zeros(x.shape[0] - 6)
-    standing_quadratic_velocity(body, x, xdot, np.zeros((3, 3)), np.zeros((3, 3)), out)
+    standing_inertia(body, x, xdot, np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((0, 0)), out,
+                     False)
     modal_elastic_force(body, x[6:], np.zeros(modal.shape[0]), 0.0, modal)
     out[6:] += modal
     return out
@@ -124,7 +124,7 @@ def linearised_standing_spin(body: FfrfBody, spin: float) -> tuple[np.ndarray, n
     x0, v0 = np.zeros(size), np.zeros(size)
     v0[4] = spin
     mass = np.zeros((size, size))
-    standing_mass_matrix(body, x0, np.zeros((3, 3)), np.zeros((3, 3)), mass)
+    standing_inertia(body, x0, v0, np.zeros((3, 3)), np.zeros((3, 3)), mass, np.zeros(size), True)
     step_x, step_v = 1e-6, 1e-3 * max(1.0, abs(spin))
     jac_x, jac_v = np.empty((size, size)), np.empty((size, size))
     for j in range(size):

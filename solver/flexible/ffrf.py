@@ -61,7 +61,7 @@ class FfrfBody(NamedTuple):
     modal_damping        (n,) N s/m per unit q, 2 zeta omega times the modal mass
     rotating             True: the deformation turns with the body frame A (the FFRF body,
                          wheelset model "flexible"); False: it stands in the wheelset's
-                         yaw-roll frame (model "flexible-nonrotating", `standing_mass_matrix`)
+                         yaw-roll frame (model "flexible-nonrotating", `standing_inertia`)
     work_*               scratch of the compiled functions (no allocation per call): the
                          deformed coupling (3, 3, n), inertia (3, 3), M_bar (6 + n, 6 + n),
                          L_dot x_dot (6 + n,), body-frame v and omega (3,); of the standing
@@ -235,7 +235,19 @@ def ffrf_body_quadratic_velocity(body, q, v, omega, qdot, out):
 
     body FfrfBody; q (n,); v (3,) origin velocity, body frame, m/s; omega (3,) angular velocity,
     body frame, rad/s; qdot (n,); out (6 + n,) written: [force (N), moment about the origin (N m),
-    modal forces] that move to the right-hand side of M_bar w_dot = Q_bar_v + Q_bar_e.
+    modal forces] that move to the right-hand side of M_bar w_dot = Q_bar_v + Q_bar_e
+    (`_body_quadratic_velocity`).
+    """
+    cq = body.work_coupling
+    deformed_coupling(body, q, cq)
+    deformed_inertia(body, q, cq, body.work_inertia)
+    _body_quadratic_velocity(body, q, cq, body.work_inertia, v, omega, qdot, out)
+
+
+@njit(cache=True, inline="always")
+def _body_quadratic_velocity(body, q, cq, inertia, v, omega, qdot, out):
+    """Q_bar_v of `ffrf_body_quadratic_velocity` from the deformed coupling cq (3, 3, n) and
+    inertia (3, 3) at q (`deformed_coupling`, `deformed_inertia`), which M_bar(q) shares.
         force   -(m omega x v + omega x (omega x S_t) + 2 omega x Sbar q_dot)
         moment  -(S_t x (omega x v) + omega x I_bar omega + 2 (tr(Ch) omega - Ch^T omega))
         modal_k -(Sbar_k . (omega x v) + omega^T Cq_k omega - |omega|^2 tr Cq_k
@@ -243,8 +255,6 @@ def ffrf_body_quadratic_velocity(body, q, v, omega, qdot, out):
     with Ch = sum_k q_dot_k Cq_k: the Coriolis term of the modes is the last one, skew in (k, l).
     """
     n = q.shape[0]
-    cq = body.work_coupling
-    deformed_coupling(body, q, cq)
     w0 = omega[0]
     w1 = omega[1]
     w2 = omega[2]
@@ -281,8 +291,6 @@ def ffrf_body_quadratic_velocity(body, q, v, omega, qdot, out):
     out[1] = -(body.mass * wv1 + wws1 + 2.0 * wd1)
     out[2] = -(body.mass * wv2 + wws2 + 2.0 * wd2)
 
-    inertia = body.work_inertia
-    deformed_inertia(body, q, cq, inertia)
     iw0 = inertia[0, 0] * w0 + inertia[0, 1] * w1 + inertia[0, 2] * w2
     iw1 = inertia[1, 0] * w0 + inertia[1, 1] * w1 + inertia[1, 2] * w2
     iw2 = inertia[2, 0] * w0 + inertia[2, 1] * w1 + inertia[2, 2] * w2
@@ -386,18 +394,31 @@ def angular_velocity_matrix(phi, theta, out):
 
 
 @njit(cache=True, _nrt=False)
-def ffrf_mass_matrix(body, x, a, g, out):
-    """Mass matrix (6 + n) x (6 + n) of the wheelset coordinates x = [R (3), phi, theta, psi, q].
+def ffrf_inertia(body, x, xdot, a, g, mass_out, qv_out, with_mass):
+    """Mass matrix and quadratic velocity vector of the wheelset coordinates
+    x = [R (3), phi, theta, psi, q], both from one M_bar(q).
 
-    body FfrfBody; x (6 + n,) m, rad, modal; a, g (3, 3) written with A and G_bar;
-    out (6 + n, 6 + n) written (kg, kg m, kg m^2).
-    M = L^T M_bar L with L = blockdiag(A^T, G_bar, I): v = A^T R_dot, omega = G_bar angle rates.
+    body FfrfBody; x, xdot (6 + n,) (m, rad, modal and their rates); a, g (3, 3) written with
+    A and G_bar; mass_out (6 + n, 6 + n) written when ``with_mass`` (kg, kg m, kg m^2),
+    untouched otherwise; qv_out (6 + n,) written (N, N m per rad, modal forces).
+    With L = blockdiag(A^T, G_bar, I) (v = A^T R_dot, omega = G_bar angle rates):
+        M = L^T M_bar L,   Q_v = L^T (Q_bar_v - M_bar L_dot x_dot),
+    L_dot x_dot = [-omega x v, G_bar_dot angle rates, 0].
     """
-    size = x.shape[0]
     rotation_matrix(x[3], x[4], x[5], a)
     angular_velocity_matrix(x[3], x[4], g)
     mbar = body.work_mass
+    # also leaves the deformed coupling at q in body.work_coupling, which Q_bar_v takes
     ffrf_body_mass_matrix(body, x[6:], mbar)
+    if with_mass:
+        _mass_in_coordinates(mbar, a, g, mass_out)
+    _quadratic_velocity_in_coordinates(body, x, xdot, a, g, mbar, qv_out)
+
+
+@njit(cache=True, inline="always")
+def _mass_in_coordinates(mbar, a, g, out):
+    """out = L^T M_bar L (`ffrf_inertia`)."""
+    size = mbar.shape[0]
     # rows: out = L^T M_bar (A on the translation rows, G_bar^T on the angle rows)
     for j in range(size):
         t0, t1, t2 = mbar[0, j], mbar[1, j], mbar[2, j]
@@ -416,23 +437,18 @@ def ffrf_mass_matrix(body, x, a, g, out):
             out[i, 3 + j] = r0 * g[0, j] + r1 * g[1, j] + r2 * g[2, j]
 
 
-@njit(cache=True, _nrt=False)
-def ffrf_quadratic_velocity(body, x, xdot, a, g, out):
-    """Quadratic velocity vector (6 + n,) of the wheelset coordinates x = [R, phi, theta, psi, q].
-
-    body FfrfBody; x, xdot (6 + n,) (m, rad, modal and their rates); a, g (3, 3) written with
-    A and G_bar; out (6 + n,) written (N, N m per rad, modal forces).
-    Q_v = L^T (Q_bar_v - M_bar L_dot x_dot) with L_dot x_dot = [-omega x v, G_bar_dot angle rates, 0].
-    """
+@njit(cache=True, inline="always")
+def _quadratic_velocity_in_coordinates(body, x, xdot, a, g, mbar, out):
+    """out = L^T (Q_bar_v - M_bar L_dot x_dot) (`ffrf_inertia`), M_bar and the deformed
+    coupling (body.work_coupling) at x's modal coordinates given."""
     size = x.shape[0]
-    rotation_matrix(x[3], x[4], x[5], a)
-    angular_velocity_matrix(x[3], x[4], g)
     v = body.work_velocity
     omega = body.work_omega
     for i in range(3):
         v[i] = a[0, i] * xdot[0] + a[1, i] * xdot[1] + a[2, i] * xdot[2]
         omega[i] = g[i, 0] * xdot[3] + g[i, 1] * xdot[4] + g[i, 2] * xdot[5]
-    ffrf_body_quadratic_velocity(body, x[6:], v, omega, xdot[6:], out)
+    _body_quadratic_velocity(body, x[6:], body.work_coupling, mbar[3:6, 3:6], v, omega,
+                             xdot[6:], out)
 
     phi, theta = x[3], x[4]
     phi_dot, theta_dot, psi_dot = xdot[3], xdot[4], xdot[5]
@@ -447,8 +463,6 @@ def ffrf_quadratic_velocity(body, x, xdot, a, g, out):
     lx[5] = ct * theta_dot * phi_dot + (-st * theta_dot * cf - ct * sf * phi_dot) * psi_dot
     for k in range(6, size):
         lx[k] = 0.0
-    mbar = body.work_mass
-    ffrf_body_mass_matrix(body, x[6:], mbar)
     for i in range(size):
         value = 0.0
         for j in range(6):
@@ -490,53 +504,41 @@ def _standing_coordinates(x, frame, rigid):
 
 
 @njit(cache=True, _nrt=False)
-def standing_mass_matrix(body, x, a, g, out):
-    """Mass matrix (6 + n) x (6 + n) of the wheelset coordinates x with the deformation standing
-    in the yaw-roll frame (see above; `ffrf_mass_matrix` for the arguments): the FFRF one at
-    P x without its spin row and column, plus the undeformed body's at x, minus the undeformed
-    body's at P x without its spin row and column."""
-    size = x.shape[0]
-    frame, rigid = body.work_state[0, :size], body.work_state[2, :size]
-    _standing_coordinates(x, frame, rigid)
-    ffrf_mass_matrix(body, frame, a, g, out)
-    for i in range(size):
-        out[4, i] = 0.0
-        out[i, 4] = 0.0
-    block = body.work_block[:size, :size]
-    ffrf_mass_matrix(body, rigid, a, g, block)
-    for i in range(6):
-        for j in range(6):
-            out[i, j] += block[i, j]
-    rigid[4] = 0.0
-    ffrf_mass_matrix(body, rigid, a, g, block)
-    for i in range(6):
-        for j in range(6):
-            if i != 4 and j != 4:
-                out[i, j] -= block[i, j]
-
-
-@njit(cache=True, _nrt=False)
-def standing_quadratic_velocity(body, x, xdot, a, g, out):
-    """Quadratic velocity vector (6 + n,) with the deformation standing in the yaw-roll frame
-    (see above; `ffrf_quadratic_velocity` for the arguments), the terms as in
-    `standing_mass_matrix`."""
+def standing_inertia(body, x, xdot, a, g, mass_out, qv_out, with_mass):
+    """Mass matrix (``with_mass``) and quadratic velocity vector (6 + n) of the wheelset
+    coordinates x with the deformation standing in the yaw-roll frame (see above;
+    `ffrf_inertia` for the arguments): the FFRF terms at P x without their spin row and
+    column, plus the undeformed body's at x, minus the undeformed body's at P x without
+    their spin row and column."""
     size = x.shape[0]
     frame, frame_rate = body.work_state[0, :size], body.work_state[1, :size]
     rigid, rigid_rate = body.work_state[2, :size], body.work_state[3, :size]
     _standing_coordinates(x, frame, rigid)
     _standing_coordinates(xdot, frame_rate, rigid_rate)
-    ffrf_quadratic_velocity(body, frame, frame_rate, a, g, out)
-    out[4] = 0.0
-    extra = body.work_rigid[:size]
-    ffrf_quadratic_velocity(body, rigid, rigid_rate, a, g, extra)
+    ffrf_inertia(body, frame, frame_rate, a, g, mass_out, qv_out, with_mass)
+    qv_out[4] = 0.0
+    if with_mass:
+        for i in range(size):
+            mass_out[4, i] = 0.0
+            mass_out[i, 4] = 0.0
+    block, extra = body.work_block[:size, :size], body.work_rigid[:size]
+    ffrf_inertia(body, rigid, rigid_rate, a, g, block, extra, with_mass)
     for i in range(6):
-        out[i] += extra[i]
+        qv_out[i] += extra[i]
+        if with_mass:
+            for j in range(6):
+                mass_out[i, j] += block[i, j]
     rigid[4] = 0.0
     rigid_rate[4] = 0.0
-    ffrf_quadratic_velocity(body, rigid, rigid_rate, a, g, extra)
+    ffrf_inertia(body, rigid, rigid_rate, a, g, block, extra, with_mass)
     for i in range(6):
-        if i != 4:
-            out[i] -= extra[i]
+        if i == 4:
+            continue
+        qv_out[i] -= extra[i]
+        if with_mass:
+            for j in range(6):
+                if j != 4:
+                    mass_out[i, j] -= block[i, j]
 
 
 # ---------------------------------------------------------------------------------------------

@@ -95,7 +95,7 @@ def require_grid_coverage(grid: GridArrays, y_min: float, y_max: float, where: s
                          f"the contact needs {y_min:.4f}..{y_max:.4f} m; rebuild the body with a wider grid")
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def bilinear_weights(grid, y, theta):
     """Fill grid.index (station, angle of P1..P4) and grid.weight (paper eq. 23) for a point at
     profile coordinate y (m, clamped to the stations) and material angle theta (rad, any value)."""
@@ -144,7 +144,7 @@ def contact_modal_matrices(grid, y, theta, phi_out, psi_out):
                 psi_out[a, k] += w * grid.psi[iy, it, a, k]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def contact_modal_force(grid, y, theta, force_body, moment_body, out):
     """Generalized modal force of a contact force (paper eq. 22), out (n,) written.
 
@@ -166,7 +166,7 @@ def contact_modal_force(grid, y, theta, force_body, moment_body, out):
             out[k] += w * value
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def turn_by_spin(c, s, vector):
     """vector (3,) <- Ry(spin) vector, c = cos(spin), s = sin(spin): from the rotating body
     frame into the wheelset frame without spin, Ry = [[c, 0, s], [0, 1, 0], [-s, 0, c]]."""
@@ -175,7 +175,7 @@ def turn_by_spin(c, s, vector):
     vector[2] = -s * x + c * z
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def contact_elastic_state(grid, y, theta, spin, q, qdot, out):
     """Elastic state of the wheel's material at the contact: out (12,) = [displacement (3, m),
     rotation (3, rad), velocity (3, m/s), angular velocity (3, rad/s)] in the wheelset frame
@@ -216,7 +216,7 @@ def contact_elastic_state(grid, y, theta, spin, q, qdot, out):
 # One contact patch of the wheelset contact kernel (docs/contracts.md) on the flexible wheel
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def patch_material_angle(grid, x, spin, point_track):
     """Material angle (rad) of the wheel point at a contact patch.
 
@@ -236,7 +236,7 @@ def patch_material_angle(grid, x, spin, point_track):
     return spin + np.arctan2(px, -pz)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def patch_modal_force(grid, x, spin, y_profile, point_track, force_track, moment_track, out):
     """Generalized modal force (n,) of one contact patch on the flexible wheel (paper eq. 22).
 
@@ -257,7 +257,7 @@ def patch_modal_force(grid, x, spin, y_profile, point_track, force_track, moment
     contact_modal_force(grid, y_profile, theta, load[0], load[1], out)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def patch_elastic_state(grid, x, xdot, spin, y_profile, point_track, out):
     """The elastic state (12,) of one wheel's material at a contact patch
     (`contact_elastic_state` at the patch's material angle). x, xdot wheelset coordinates and

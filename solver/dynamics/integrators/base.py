@@ -66,6 +66,9 @@ class Problem:
         with `register_problem` (so the compiled integrators find the two functions).
     block_start, block_size: coordinate blocks whose local forces depend only on their own
         coordinates (one per wheelset; empty for a system without contact).
+    mass_blocks: int64[k, 2] rows (first coordinate, size) of diagonal blocks outside which
+        the mass matrix is zero (one per body: inertia couples only a body's own
+        coordinates); empty: a dense mass matrix. The integrators skip the zeros.
     fd_step: finite-difference perturbation per coordinate (its unit), eqs. 26-27.
     scale: typical size of each coordinate; Newton converges when every correction is below
         ``newton_tol * scale``.
@@ -78,11 +81,21 @@ class Problem:
     scale: np.ndarray
     block_start: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     block_size: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    mass_blocks: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
 
     @property
     def n(self) -> int:
         """Number of coordinates."""
         return self.fd_step.shape[0]
+
+    def mass_columns(self) -> np.ndarray:
+        """int64[n, 2]: the columns first..last + 1 of each row of the mass matrix that may
+        be nonzero (its block of ``mass_blocks``; all columns without blocks)."""
+        columns = np.zeros((self.n, 2), dtype=np.int64)
+        columns[:, 1] = self.n
+        for first, size in self.mass_blocks:
+            columns[first:first + size] = (first, first + size)
+        return columns
 
 
 @dataclass

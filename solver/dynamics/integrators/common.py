@@ -32,7 +32,9 @@ def copy_into(source, target):
 def lu_factor(a, pivots):
     """LU factorisation with partial pivoting, in place (Golub & Van Loan, alg. 3.4.1).
 
-    a: float64[n, n], overwritten by L (unit lower, below the diagonal) and U.
+    a: float64[n, n], overwritten by the factors TRANSPOSED: a[j, i] = L[i, j] below the
+    diagonal of L (unit lower) and a[j, i] = U[i, j] on and above the diagonal of U, so that
+    `lu_solve` runs along rows (contiguous, in SIMD lanes) where it works down columns.
     pivots: int64[n], row exchanged with row k at step k.
     Returns False when a pivot is exactly zero (singular matrix).
     """
@@ -59,12 +61,21 @@ def lu_factor(a, pivots):
             if lik != 0.0:
                 for j in range(k + 1, n):
                     a[i, j] -= lik * a[k, j]
+    for i in range(n):
+        for j in range(i + 1, n):
+            tmp = a[i, j]
+            a[i, j] = a[j, i]
+            a[j, i] = tmp
     return True
 
 
 @njit(cache=True, _nrt=False)
 def lu_solve(lu, pivots, b):
-    """Solve A x = b in place (b becomes x) with the factors from `lu_factor`."""
+    """Solve A x = b in place (b becomes x) with the (transposed) factors from `lu_factor`.
+
+    Column-oriented substitutions: each solved unknown is taken out of all the rows still to
+    be solved at once, a loop over a contiguous row of ``lu`` that runs in SIMD lanes.
+    """
     n = lu.shape[0]
     for k in range(n):
         p = pivots[k]
@@ -72,16 +83,15 @@ def lu_solve(lu, pivots, b):
             tmp = b[k]
             b[k] = b[p]
             b[p] = tmp
-    for i in range(n):
-        s = b[i]
-        for j in range(i):
-            s -= lu[i, j] * b[j]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= lu[i, j] * b[j]
-        b[i] = s / lu[i, i]
+    for j in range(n):  # L y = b, column j of L is row j of lu beyond the diagonal
+        x = b[j]
+        for i in range(j + 1, n):
+            b[i] -= lu[j, i] * x
+    for j in range(n - 1, -1, -1):  # U x = y, column j of U is row j of lu up to the diagonal
+        b[j] /= lu[j, j]
+        x = b[j]
+        for i in range(j):
+            b[i] -= lu[j, i] * x
 
 
 @njit(cache=True)

@@ -52,6 +52,17 @@ def _blend(x_new, x_old, weight_old, out):
         out[i] = (1.0 - weight_old) * x_new[i] + weight_old * x_old[i]
 
 
+@njit(cache=True, _nrt=False, fastmath={"reassoc", "contract"})
+def _residual(force, mass, columns, a_mid, out):
+    """out = force - M a_mid over the columns of each row that may be nonzero (``columns``,
+    Problem.mass_columns). The sums may be reordered (SIMD lanes): round-off only."""
+    for i in range(force.shape[0]):
+        s = 0.0
+        for j in range(columns[i, 0], columns[i, 1]):
+            s += mass[i, j] * a_mid[j]
+        out[i] = force[i] - s
+
+
 @njit(cache=True, _nrt=False)
 def _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h, fd_step, block_start,
                     block_size, matrix, pivots, force, f1, work_mass, q_work, v_work):
@@ -70,7 +81,7 @@ def _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h, fd_step, block_s
 
 @njit(cache=True, _nrt=False)
 def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_start,
-            block_size, matrix, pivots, matrix_valid, counters, work, work_mass):
+            block_size, mass_columns, matrix, pivots, matrix_valid, counters, work, work_mass):
     """Newton iterations for a_{n+1} (in work[0]); returns (status, converged, rebuilt)."""
     am, af, beta, gamma = coefficients[0], coefficients[1], coefficients[2], coefficients[3]
     tol, max_iter, slow = newton[0], int(newton[1]), newton[2]
@@ -97,14 +108,7 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
         a_mid = f1  # scratch until the next rebuild
         for j in range(n):
             a_mid[j] = (1.0 - am) * a_new[j] + am * a[j]
-        for i in range(n):
-            s = 0.0
-            for j in range(n):
-                m = work_mass[i, j]
-                # the mass matrix is block-diagonal by body: its zeros would add nothing
-                if m != 0.0:
-                    s += m * a_mid[j]
-            delta[i] = force[i] - s
+        _residual(force, work_mass, mass_columns, a_mid, delta)
         lu_solve(matrix, pivots, delta)
         size = 0.0
         for i in range(n):
@@ -121,7 +125,7 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
 
 @njit(cache=True, _nrt=False)
 def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
-                              newton, fd_step, scale, block_start, block_size,
+                              newton, fd_step, scale, block_start, block_size, mass_columns,
                               matrix, pivots, matrix_valid, counters, work, work_mass):
     """Take up to n_steps steps in place; returns (status, steps taken, new time).
 
@@ -129,7 +133,7 @@ def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
     accept] (the matrix is rebuilt when a correction shrinks by less than ``slow ratio``;
     with accept = 1 a step that does not converge is taken with its last iterate);
     matrix/pivots: the factorised iteration matrix kept between calls, valid when
-    ``matrix_valid[0]``; counters int64[4]: steps, Newton iterations, Jacobian updates,
+    ``matrix_valid[0]``; mass_columns int64[n, 2] (Problem.mass_columns); counters int64[4]: steps, Newton iterations, Jacobian updates,
     steps accepted without convergence;
     work float64[10, n]: scratch, but row 9, the acceleration of the step before (kept
     between calls for the predictor); work_mass float64[n, n]: scratch.
@@ -143,16 +147,16 @@ def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
             a_new[i] = 2.0 * a[i] - a_previous[i]
         status, converged, rebuilt = _newton(data, t, h, q, v, a, coefficients,
                                              newton, fd_step, scale, block_start, block_size,
-                                             matrix, pivots, matrix_valid, counters, work,
-                                             work_mass)
+                                             mass_columns, matrix, pivots, matrix_valid,
+                                             counters, work, work_mass)
         if status == STEP_OK and not converged and not rebuilt:
             # the kept matrix was too old for this step: retry it once with a fresh one
             matrix_valid[0] = False
             copy_into(a, a_new)
             status, converged, rebuilt = _newton(data, t, h, q, v, a, coefficients,
                                                  newton, fd_step, scale, block_start,
-                                                 block_size, matrix, pivots, matrix_valid,
-                                                 counters, work, work_mass)
+                                                 block_size, mass_columns, matrix, pivots,
+                                                 matrix_valid, counters, work, work_mass)
         if status != STEP_OK:
             return status, step, t
         if not converged:
@@ -199,6 +203,7 @@ class GeneralizedAlpha(Integrator):
         self.counters = np.zeros(4, dtype=np.int64)
         self.work = np.zeros((10, n))
         self.work_mass = np.zeros((n, n))
+        self.mass_columns = problem.mass_columns()
         self.halvings = 0
         self.accept_unconverged = accept_unconverged
         self.unconverged_times = []
@@ -213,7 +218,7 @@ class GeneralizedAlpha(Integrator):
         status, taken, self.t = generalized_alpha_advance(
             p.data, n_steps, self.t, h, self.q, self.v, self.a,
             self.coefficients, self.newton, p.fd_step, p.scale, p.block_start, p.block_size,
-            self.matrix, self.pivots, self.matrix_valid, self.counters, self.work,
+            self.mass_columns, self.matrix, self.pivots, self.matrix_valid, self.counters, self.work,
             self.work_mass)
         return status, taken
 
