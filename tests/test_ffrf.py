@@ -14,7 +14,8 @@ from scipy.integrate import solve_ivp
 from rotor_bodies import invariants_of_cloud, point_cloud, two_disc_rotor
 from flexwheelset.errors import InputError
 from solver.flexible.campbell import held_spin_modal_matrix, held_spin_modal_rates
-from solver.flexible.ffrf import (angular_velocity_matrix, ffrf_inertia, jacobi_integral, modal_elastic_force, prepare_ffrf, rotation_matrix)
+from solver.flexible.ffrf import (angular_velocity_matrix, ffrf_inertia, jacobi_integral,
+                                  modal_elastic_force, prepare_ffrf, rotation_matrix)
 
 
 def euler_rotation(angles):

@@ -383,23 +383,27 @@ def candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, r
         cos_radial (cosine between the normal and the wheel radius, for the rolling-direction
         curvature cos_radial / radius by Meusnier's theorem).
     """
+    r, g, y_w, inv = wheel_row(wheel, kf)
+    axle_y = wheel_y0 + kf * wheel_dy - centre_y
+    px, py, pz, ny, nz = wheel_point(r, g, inv, axle_y, frame)
+    gap = gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy)
+    return gap, px, py, pz, ny, nz, r, y_w, inv
+
+
+@njit(cache=True, inline="always")
+def wheel_row(wheel, kf):
+    """Radius (m), slope, profile coordinate y_w (m) and normal scale of the wheel table at
+    the fractional sample ``kf`` (0 <= kf <= n - 1), linear between the samples."""
     k = int(kf)
     if k >= wheel.shape[0] - 1:
         k = wheel.shape[0] - 2
     u = kf - k
     if u == 0.0:
         # on a sample (the coarse scan, the walks): its own row, the normal's scale included
-        r, g, y_w = wheel[k, W_RADIUS], wheel[k, W_SLOPE], wheel[k, W_YW]
-        inv = wheel[k, W_NORMAL_SCALE]
-    else:
-        r = (1.0 - u) * wheel[k, W_RADIUS] + u * wheel[k + 1, W_RADIUS]
-        g = (1.0 - u) * wheel[k, W_SLOPE] + u * wheel[k + 1, W_SLOPE]
-        y_w = (1.0 - u) * wheel[k, W_YW] + u * wheel[k + 1, W_YW]
-        inv = normal_scale(g)
-    axle_y = wheel_y0 + kf * wheel_dy - centre_y
-    px, py, pz, ny, nz = wheel_point(r, g, inv, axle_y, frame)
-    gap = gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy)
-    return gap, px, py, pz, ny, nz, r, y_w, inv
+        return wheel[k, W_RADIUS], wheel[k, W_SLOPE], wheel[k, W_YW], wheel[k, W_NORMAL_SCALE]
+    g = (1.0 - u) * wheel[k, W_SLOPE] + u * wheel[k + 1, W_SLOPE]
+    return ((1.0 - u) * wheel[k, W_RADIUS] + u * wheel[k + 1, W_RADIUS], g,
+            (1.0 - u) * wheel[k, W_YW] + u * wheel[k + 1, W_YW], normal_scale(g))
 
 
 @njit(cache=True, inline="always")
@@ -586,24 +590,36 @@ def lateral_curvature_fit(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail
     """
     out = candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, kf)
     py0, pz0 = out[2], out[3]
-    # normal equations of g = c0 + c1 s + c2 s^2
-    s0 = s1 = s2 = s3 = s4 = g0 = g1 = g2 = 0.0
     n_max = wheel.shape[0] - 1.0
+    # the samples' candidate points (``candidate_point``) computed side by side, independent
+    # of each other, then their gaps summed in order
+    ks, r, slope, inv, axle_y = (scratch(N_FIT), scratch(N_FIT), scratch(N_FIT), scratch(N_FIT),
+                                 scratch(N_FIT))
+    py, pz, nz = scratch(N_FIT), scratch(N_FIT), scratch(N_FIT)
     for j in range(N_FIT):
         k = kf - left + (left + right) * j / (N_FIT - 1)
+        ks[j] = k
+        # clamped for the look-up only: samples off the wheel are left out of the sums
+        r[j], slope[j], _, inv[j] = wheel_row(wheel, min(max(k, 0.0), n_max))
+        axle_y[j] = wheel_y0 + k * wheel_dy - centre_y
+    for j in range(N_FIT):
+        _, py[j], pz[j], _, nz[j] = wheel_point(r[j], slope[j], inv[j], axle_y[j], frame)
+    # normal equations of g = c0 + c1 s + c2 s^2
+    s0 = s1 = s2 = s3 = s4 = g0 = g1 = g2 = 0.0
+    for j in range(N_FIT):
+        k = ks[j]
         if k < 0.0 or k > n_max:
             continue
-        p = candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, k)
-        s = _lateral_distance(p[2] - py0, p[3] - pz0, k - kf)
-        g = p[0]
+        s = _lateral_distance(py[j] - py0, pz[j] - pz0, k - kf)
+        gap = gap_to_rail(py[j], pz[j], nz[j], frame, rail, rail_y0, rail_dy)
         s0 += 1.0
         s1 += s
         s2 += s * s
         s3 += s * s * s
         s4 += s * s * s * s
-        g0 += g
-        g1 += g * s
-        g2 += g * s * s
+        g0 += gap
+        g1 += gap * s
+        g2 += gap * s * s
     # Cramer's rule for the 3 x 3 symmetric system
     det = s0 * (s2 * s4 - s3 * s3) - s1 * (s1 * s4 - s3 * s2) + s2 * (s1 * s3 - s2 * s2)
     if det == 0.0:

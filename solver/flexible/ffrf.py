@@ -405,14 +405,17 @@ def ffrf_inertia(body, x, xdot, a, g, mass_out, qv_out, with_mass):
         M = L^T M_bar L,   Q_v = L^T (Q_bar_v - M_bar L_dot x_dot),
     L_dot x_dot = [-omega x v, G_bar_dot angle rates, 0].
     """
-    rotation_matrix(x[3], x[4], x[5], a)
-    angular_velocity_matrix(x[3], x[4], g)
+    # the angles read once: the compiler then takes each sine and cosine once for A, G_bar
+    # and G_bar_dot
+    phi, theta, psi = x[3], x[4], x[5]
+    rotation_matrix(phi, theta, psi, a)
+    angular_velocity_matrix(phi, theta, g)
     mbar = body.work_mass
     # also leaves the deformed coupling at q in body.work_coupling, which Q_bar_v takes
     ffrf_body_mass_matrix(body, x[6:], mbar)
     if with_mass:
         _mass_in_coordinates(mbar, a, g, mass_out)
-    _quadratic_velocity_in_coordinates(body, x, xdot, a, g, mbar, qv_out)
+    _quadratic_velocity_in_coordinates(body, x, xdot, phi, theta, a, g, mbar, qv_out)
 
 
 @njit(cache=True, inline="always")
@@ -438,9 +441,9 @@ def _mass_in_coordinates(mbar, a, g, out):
 
 
 @njit(cache=True, inline="always")
-def _quadratic_velocity_in_coordinates(body, x, xdot, a, g, mbar, out):
-    """out = L^T (Q_bar_v - M_bar L_dot x_dot) (`ffrf_inertia`), M_bar and the deformed
-    coupling (body.work_coupling) at x's modal coordinates given."""
+def _quadratic_velocity_in_coordinates(body, x, xdot, phi, theta, a, g, mbar, out):
+    """out = L^T (Q_bar_v - M_bar L_dot x_dot) (`ffrf_inertia`), the roll phi and spin theta
+    of x, M_bar and the deformed coupling (body.work_coupling) at x's modal coordinates given."""
     size = x.shape[0]
     v = body.work_velocity
     omega = body.work_omega
@@ -450,7 +453,6 @@ def _quadratic_velocity_in_coordinates(body, x, xdot, a, g, mbar, out):
     _body_quadratic_velocity(body, x[6:], body.work_coupling, mbar[3:6, 3:6], v, omega,
                              xdot[6:], out)
 
-    phi, theta = x[3], x[4]
     phi_dot, theta_dot, psi_dot = xdot[3], xdot[4], xdot[5]
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
