@@ -5,6 +5,7 @@ pad and foundation, against references computed here from the same parameters on
 - dynamics: the rig's vertical bounce is an eigenfrequency of the linear chain wheelset -
   Hertz spring - rail - pad - slab - foundation;
 - the 0.4 m harmonic wave on the car still peaks at the passing frequency;
+- the mass matrix is block-diagonal in the blocks the integrators rely on;
 - bad input names the field.
 """
 
@@ -74,6 +75,28 @@ def test_the_rails_take_the_wheel_forces_and_add_their_displacement_to_the_irreg
     evaluate_system(track.data, 0.0, q, v, 0, f_track, mass)
     assert track.data.ws_rails[0][0, 1] == -1e-4
     assert track.data.ws_rails[0][1, 1] == 0.0
+
+
+def test_the_mass_matrix_is_zero_outside_the_problems_mass_blocks():
+    """The integrators skip the mass matrix outside Problem.mass_blocks (generalized-alpha's
+    residual): at a state off the design position (every coordinate moved, bodies rolled,
+    pitched and yawed) every entry outside the blocks is exactly zero, and the blocks cover
+    each coordinate once."""
+    system = _prepared("static", "case.duration_s=0.01", CO_RUNNING).system
+    n = system.q0.size
+    rng = np.random.default_rng(3)
+    q = system.q0 + 1e-3 * rng.standard_normal(n)
+    v = system.v0 + 1e-2 * rng.standard_normal(n)
+    mass = np.zeros((n, n))
+    evaluate_system(system.data, 0.0, q, v, PART_ALL, np.zeros(n), mass)
+    inside = np.zeros((n, n), dtype=bool)
+    covered = np.zeros(n, dtype=int)
+    for first, size in system.problem.mass_blocks:
+        inside[first:first + size, first:first + size] = True
+        covered[first:first + size] += 1
+    assert np.all(covered == 1)
+    assert np.count_nonzero(mass[~inside]) == 0
+    assert np.count_nonzero(mass[inside]) > 0
 
 
 @pytest.mark.parametrize("layers", [2, 1])
