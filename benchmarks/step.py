@@ -1,14 +1,19 @@
-"""The step the benchmark case needs: the car of benchmarks/vehicle.py run at a
-sequence of halved steps, each compared with the finest.
+"""The step a case needs: the car of benchmarks/vehicle.py (or any case file, ``--case``)
+run at a sequence of halved steps, each compared with the finest.
 
 The criteria on halving the step: the force RMS and the force maxima within 1 %. The
 RMS is taken about the mean (the dynamic part; with the static wheel load in it the RMS
 would pass at any step) and the lateral maximum as the largest |Y|. Per step the worst wheel
 of each quantity is printed, with the steps accepted without Newton convergence and the
-lift-offs of the run. The output rate stays the case's (1000 Hz), so that every run is
-sampled at the same instants.
+lift-offs of the run. The output rate stays the case's (the car's 1000 Hz), so that every
+run is sampled at the same instants: the steps should divide the output interval.
 
-    python benchmarks/step.py [--duration 1.0] [--dt 5e-4,2.5e-4,1.25e-4,6.25e-5] [--json]
+With ``--model flexible`` the wheelsets are the flexible ones of ``--body`` (default: the
+reference wheelset of meshes/, reduced by `fe2modal convert`), with the body's rolling radius,
+as `benchmarks/vehicle.py --model flexible` runs them.
+
+    python benchmarks/step.py [--case FILE] [--model flexible [--body FILE]] [--duration 1.0]
+                              [--dt 5e-4,2.5e-4,1.25e-4,6.25e-5] [--json]
 """
 
 import argparse
@@ -27,6 +32,8 @@ from solver.case import load_case
 from solver.dynamics.case import RunCase
 from solver.dynamics.run import execute, prepare_run
 from solver.results.reader import read_results
+from flexwheelset.errors import InputError
+from vehicle import build_reference_body, same_body
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "examples" / "crh380a_spectrum.toml"
 #: (results total, name in the output, statistic)
@@ -36,10 +43,10 @@ MEASURES = (("vertical_force_n", "vertical_rms", lambda s: np.std(s)),
             ("lateral_force_n", "lateral_max", lambda s: np.max(np.abs(s))))
 
 
-def run(duration_s, dt_s, path):
-    """Run the case with step dt_s into ``path``; returns (results, CPU s, events)."""
-    loaded = load_case(CASE, RunCase, [f"case.duration_s={duration_s}",
-                                       f"integrator.dt_s={dt_s}"])
+def run(case, overrides, duration_s, dt_s, path):
+    """Run the case file with step dt_s into ``path``; returns (results, CPU s, events)."""
+    loaded = load_case(case, RunCase, [f"case.duration_s={duration_s}",
+                                       f"integrator.dt_s={dt_s}", *overrides])
     prepared = prepare_run(loaded.value)
     start = time.process_time()
     outcome = execute(prepared, path)
@@ -52,12 +59,13 @@ def statistics(results):
             for field, name, stat in MEASURES}
 
 
-def compare(steps, duration_s):
+def compare(steps, duration_s, case=CASE, overrides=()):
     """Per step: the worst relative change of each measure against the finest step."""
     runs = {}
     with tempfile.TemporaryDirectory() as folder:
         for dt in steps:
-            results, cpu, events = run(duration_s, dt, Path(folder) / f"{dt:g}.h5")
+            results, cpu, events = run(case, overrides, duration_s, dt,
+                                       Path(folder) / f"{dt:g}.h5")
             runs[dt] = (statistics(results), cpu, events)
     finest = runs[min(steps)][0]
     table = []
@@ -76,17 +84,35 @@ def compare(steps, duration_s):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--case", type=Path, default=CASE,
+                        help="case file (default: the preset car, "
+                             "cases/examples/crh380a_spectrum.toml)")
+    parser.add_argument("--model", choices=("rigid", "flexible"), default="rigid",
+                        help="wheelset model (rigid: the case's own)")
+    parser.add_argument("--body", type=Path,
+                        help="body file of the flexible wheelset (default: built from meshes/)")
     parser.add_argument("--duration", type=float, default=1.0, help="simulated time, s")
     parser.add_argument("--dt", default="5e-4,2.5e-4,1.25e-4,6.25e-5",
                         help="steps to compare, s, comma-separated (the finest is the reference)")
     parser.add_argument("--json", action="store_true", help="print JSON")
     args = parser.parse_args()
     steps = sorted((float(x) for x in args.dt.split(",")), reverse=True)
-    table = compare(steps, args.duration)
+    case = args.case.resolve()
+    try:
+        load_case(case, RunCase, [])
+    except InputError as error:
+        parser.error(str(error))
+    with tempfile.TemporaryDirectory() as folder:
+        overrides = []
+        if args.model == "flexible":
+            overrides = [*same_body(args.body or build_reference_body(folder)),
+                         "wheelset.model=flexible"]
+        table = compare(steps, args.duration, case, overrides)
     if args.json:
         print(json.dumps(table, indent=2))
         return
-    print(f"change against dt = {min(steps):g} s (worst wheel), {args.duration:g} s simulated")
+    print(f"{case.name}, {args.model} wheelsets: change against dt = {min(steps):g} s "
+          f"(worst wheel), {args.duration:g} s simulated")
     for row in table:
         cells = "  ".join(f"{name} {100 * row[name]['relative_change']:+6.2f} % "
                           f"({row[name]['wheel']})" for _, name, _ in MEASURES)

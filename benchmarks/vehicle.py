@@ -194,12 +194,18 @@ def measure(case, duration_s, dt_s=None, overrides=()):
             "split": split}
 
 
+def same_body(body):
+    """Case options that give the wheelsets the nominal rolling radius, mass and inertia of
+    the body file ``body`` (for both models, so that runs differ only in the model)."""
+    return [f"vehicle.wheel_radius_m={read_body(body).nominal_radius!r}",
+            f"wheelset.body={Path(body).resolve()}"]
+
+
 def measure_flexible(case, duration_s, dt_s, body):
     """Run the case rigid, then with the flexible wheelset of the body file ``body``,
     both with its nominal rolling radius, mass and inertia; returns the flexible result with
     "ratio_to_rigid" (flexible over rigid real-time factor) and "rigid" (the rigid result)."""
-    same = [f"vehicle.wheel_radius_m={read_body(body).nominal_radius!r}",
-            f"wheelset.body={Path(body).resolve()}"]
+    same = same_body(body)
     rigid = measure(case, duration_s, dt_s, same)
     flexible = measure(case, duration_s, dt_s, same + ["wheelset.model=flexible"])
     flexible["ratio_to_rigid"] = flexible["real_time_factor"] / rigid["real_time_factor"]
