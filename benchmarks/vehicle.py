@@ -104,18 +104,18 @@ def repeat_jacobian(data, t, q, v, alpha, fd_step, block_start, block_size, jac,
 
 
 @njit(cache=True)
-def repeat_factor(matrix, work, pivots, n):
+def repeat_factor(matrix, work, pivots, extents, n):
     """n LU factorisations of a copy of ``matrix`` (the copy included)."""
     for _ in range(n):
         work[:, :] = matrix
-        lu_factor(work, pivots)
+        lu_factor(work, pivots, extents)
 
 
 @njit(cache=True)
-def repeat_solve(lu, pivots, b, n):
+def repeat_solve(lu, pivots, extents, b, n):
     """n back substitutions with the factors ``lu``."""
     for _ in range(n):
-        lu_solve(lu, pivots, b)
+        lu_solve(lu, pivots, extents, b)
 
 
 def _cpu(fn, *args):
@@ -169,11 +169,11 @@ def measure(case, duration_s, dt_s=None, overrides=()):
     jacobian = _cpu(repeat_jacobian, *args, 20) / 20
     evaluate_system(data, integ.t, integ.q, integ.v, PART_ALL, force, mass)
     matrix = mass - 1e-8 * jac
-    pivots = np.zeros(n, dtype=np.int64)
-    repeat_factor(matrix, work, pivots, 1)
-    factor = _cpu(repeat_factor, matrix, work, pivots, reps) / reps
-    repeat_solve(work, pivots, force.copy(), 1)
-    solve = _cpu(repeat_solve, work, pivots, force.copy(), reps) / reps
+    pivots, extents = np.zeros(n, dtype=np.int64), np.zeros((2, n), dtype=np.int64)
+    repeat_factor(matrix, work, pivots, extents, 1)
+    factor = _cpu(repeat_factor, matrix, work, pivots, extents, reps) / reps
+    repeat_solve(work, pivots, extents, force.copy(), 1)
+    solve = _cpu(repeat_solve, work, pivots, extents, force.copy(), reps) / reps
     split = {
         "contact_s": iterations * contact,
         "jacobian_s": updates * jacobian,

@@ -109,10 +109,20 @@ def test_lu_solves_a_block_sparse_matrix_like_numpy():
     a[[0, 1]] = a[[1, 0]]  # a small pivot on the diagonal: partial pivoting exchanges rows
     b = rng.normal(size=n)
     lu, pivots, x = a.copy(), np.zeros(n, dtype=np.int64), b.copy()
-    assert lu_factor(lu, pivots)
+    extents = np.zeros((2, n), dtype=np.int64)
+    assert lu_factor(lu, pivots, extents)
     assert np.count_nonzero(lu) < n * n / 2  # the factors keep most zeros
     lapack, lapack_pivots = scipy.linalg.lu_factor(a)
     assert np.array_equal(pivots, lapack_pivots)
     np.testing.assert_allclose(lu.T, lapack, rtol=1e-12, atol=1e-14)
-    lu_solve(lu, pivots, x)
+    # the extents bound the nonzeros of each column of L (below the diagonal) and of U (above
+    # it) of LAPACK's factors, and the solve that skips beyond them is LAPACK's solve
+    lower, upper = np.tril(lapack, -1), np.triu(lapack, 1)
+    for j in range(n):
+        rows_l, rows_u = np.flatnonzero(lower[:, j]), np.flatnonzero(upper[:, j])
+        assert extents[0, j] == (rows_l.max() + 1 if rows_l.size else j + 1)
+        assert extents[1, j] == (rows_u.min() if rows_u.size else j)
+    # the couplings fill in L, yet the solve visits barely half of its triangle
+    assert (extents[0] - np.arange(n) - 1).sum() < 0.55 * n * (n - 1) / 2
+    lu_solve(lu, pivots, extents, x)
     assert x == pytest.approx(np.linalg.solve(a, b), rel=1e-12, abs=1e-14)

@@ -29,13 +29,17 @@ def copy_into(source, target):
 
 
 @njit(cache=True, _nrt=False)
-def lu_factor(a, pivots):
+def lu_factor(a, pivots, extents):
     """LU factorisation with partial pivoting, in place (Golub & Van Loan, alg. 3.4.1).
 
     a: float64[n, n], overwritten by the factors TRANSPOSED: a[j, i] = L[i, j] below the
     diagonal of L (unit lower) and a[j, i] = U[i, j] on and above the diagonal of U, so that
     `lu_solve` runs along rows (contiguous, in SIMD lanes) where it works down columns.
     pivots: int64[n], row exchanged with row k at step k.
+    extents: int64[2, n], set here: extents[0, j] is one past the last nonzero of column j
+    of L, extents[1, j] the first nonzero of column j of U above the diagonal. The
+    matrices of a vehicle couple each body to a few others, so about half of each factor
+    stays exactly zero beyond these extents, and `lu_solve` skips it.
     Returns False when a pivot is exactly zero (singular matrix).
     """
     n = a.shape[0]
@@ -66,15 +70,31 @@ def lu_factor(a, pivots):
             tmp = a[i, j]
             a[i, j] = a[j, i]
             a[j, i] = tmp
+    for j in range(n):
+        end = j + 1
+        for i in range(n - 1, j, -1):
+            if a[j, i] != 0.0:
+                end = i + 1
+                break
+        start = j
+        for i in range(j):
+            if a[j, i] != 0.0:
+                start = i
+                break
+        extents[0, j] = end
+        extents[1, j] = start
     return True
 
 
 @njit(cache=True, _nrt=False)
-def lu_solve(lu, pivots, b):
-    """Solve A x = b in place (b becomes x) with the (transposed) factors from `lu_factor`.
+def lu_solve(lu, pivots, extents, b):
+    """Solve A x = b in place (b becomes x) with the (transposed) factors and the extents of
+    their columns from `lu_factor`.
 
     Column-oriented substitutions: each solved unknown is taken out of all the rows still to
-    be solved at once, a loop over a contiguous row of ``lu`` that runs in SIMD lanes.
+    be solved at once, a loop over a contiguous row of ``lu`` that runs in SIMD lanes; the
+    exact zeros beyond a column's extent are not visited (each b[i] gets the same
+    operations in the same order, the zero terms left out).
     """
     n = lu.shape[0]
     for k in range(n):
@@ -85,12 +105,12 @@ def lu_solve(lu, pivots, b):
             b[p] = tmp
     for j in range(n):  # L y = b, column j of L is row j of lu beyond the diagonal
         x = b[j]
-        for i in range(j + 1, n):
+        for i in range(j + 1, extents[0, j]):
             b[i] -= lu[j, i] * x
     for j in range(n - 1, -1, -1):  # U x = y, column j of U is row j of lu up to the diagonal
         b[j] /= lu[j, j]
         x = b[j]
-        for i in range(j):
+        for i in range(extents[1, j], j):
             b[i] -= lu[j, i] * x
 
 
@@ -150,14 +170,15 @@ def force_jacobian(data, t, q, v, alpha, fd_step, block_start, block_size,
 
 
 @njit(cache=True, _nrt=False)
-def solve_acceleration(data, t, q, v, acc, force, mass, pivots):
-    """acc = M(q)^-1 f(t, q, v): the explicit form of the equations of motion.
+def solve_acceleration(data, t, q, v, acc, force, mass, pivots, extents):
+    """acc = M(q)^-1 f(t, q, v): the explicit form of the equations of motion (pivots and
+    extents: scratch of `lu_factor`).
 
     Returns False when the mass matrix is singular.
     """
     evaluate_problem(data, t, q, v, PART_ALL, force, mass)
-    if not lu_factor(mass, pivots):
+    if not lu_factor(mass, pivots, extents):
         return False
     copy_into(force, acc)
-    lu_solve(mass, pivots, acc)
+    lu_solve(mass, pivots, extents, acc)
     return True

@@ -65,7 +65,7 @@ def _residual(force, mass, columns, a_mid, out):
 
 @njit(cache=True, _nrt=False)
 def _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h, fd_step, block_start,
-                    block_size, matrix, pivots, force, f1, work_mass, q_work, v_work):
+                    block_size, matrix, pivots, extents, force, f1, work_mass, q_work, v_work):
     """Iteration matrix (1 - am) M - (1 - af) beta h^2 (K + alpha C), factorised in place."""
     am, af, beta, gamma = coefficients[0], coefficients[1], coefficients[2], coefficients[3]
     force_jacobian(data, t_mid, q_mid, v_mid, gamma / (beta * h), fd_step,
@@ -76,12 +76,13 @@ def _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h, fd_step, block_s
     for i in range(n):
         for j in range(n):
             matrix[i, j] = (1.0 - am) * work_mass[i, j] - c * matrix[i, j]
-    return lu_factor(matrix, pivots)
+    return lu_factor(matrix, pivots, extents)
 
 
 @njit(cache=True, _nrt=False)
 def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_start,
-            block_size, mass_columns, matrix, pivots, matrix_valid, counters, work, work_mass):
+            block_size, mass_columns, matrix, pivots, extents, matrix_valid, counters, work,
+            work_mass):
     """Newton iterations for a_{n+1} (in work[0]); returns (status, converged, rebuilt)."""
     am, af, beta, gamma = coefficients[0], coefficients[1], coefficients[2], coefficients[3]
     tol, max_iter, slow = newton[0], int(newton[1]), newton[2]
@@ -97,8 +98,8 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
         _blend(v_new, v, af, v_mid)
         if not matrix_valid[0]:
             if not _rebuild_matrix(data, t_mid, q_mid, v_mid, coefficients, h,
-                                   fd_step, block_start, block_size, matrix, pivots, force,
-                                   f1, work_mass, q_work, delta):
+                                   fd_step, block_start, block_size, matrix, pivots, extents,
+                                   force, f1, work_mass, q_work, delta):
                 return STEP_SINGULAR, False, rebuilt
             matrix_valid[0] = True
             rebuilt = True
@@ -109,7 +110,7 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
         for j in range(n):
             a_mid[j] = (1.0 - am) * a_new[j] + am * a[j]
         _residual(force, work_mass, mass_columns, a_mid, delta)
-        lu_solve(matrix, pivots, delta)
+        lu_solve(matrix, pivots, extents, delta)
         size = 0.0
         for i in range(n):
             a_new[i] += delta[i]
@@ -126,13 +127,13 @@ def _newton(data, t, h, q, v, a, coefficients, newton, fd_step, scale, block_sta
 @njit(cache=True, _nrt=False)
 def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
                               newton, fd_step, scale, block_start, block_size, mass_columns,
-                              matrix, pivots, matrix_valid, counters, work, work_mass):
+                              matrix, pivots, extents, matrix_valid, counters, work, work_mass):
     """Take up to n_steps steps in place; returns (status, steps taken, new time).
 
     coefficients: [am, af, beta, gamma]; newton: [tolerance, max iterations, slow ratio,
     accept] (the matrix is rebuilt when a correction shrinks by less than ``slow ratio``;
     with accept = 1 a step that does not converge is taken with its last iterate);
-    matrix/pivots: the factorised iteration matrix kept between calls, valid when
+    matrix/pivots/extents: the factorised iteration matrix kept between calls, valid when
     ``matrix_valid[0]``; mass_columns int64[n, 2] (Problem.mass_columns); counters int64[4]: steps, Newton iterations, Jacobian updates,
     steps accepted without convergence;
     work float64[10, n]: scratch, but row 9, the acceleration of the step before (kept
@@ -147,8 +148,8 @@ def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
             a_new[i] = 2.0 * a[i] - a_previous[i]
         status, converged, rebuilt = _newton(data, t, h, q, v, a, coefficients,
                                              newton, fd_step, scale, block_start, block_size,
-                                             mass_columns, matrix, pivots, matrix_valid,
-                                             counters, work, work_mass)
+                                             mass_columns, matrix, pivots, extents,
+                                             matrix_valid, counters, work, work_mass)
         if status == STEP_OK and not converged and not rebuilt:
             # the kept matrix was too old for this step: retry it once with a fresh one
             matrix_valid[0] = False
@@ -156,7 +157,8 @@ def generalized_alpha_advance(data, n_steps, t, h, q, v, a, coefficients,
             status, converged, rebuilt = _newton(data, t, h, q, v, a, coefficients,
                                                  newton, fd_step, scale, block_start,
                                                  block_size, mass_columns, matrix, pivots,
-                                                 matrix_valid, counters, work, work_mass)
+                                                 extents, matrix_valid, counters, work,
+                                                 work_mass)
         if status != STEP_OK:
             return status, step, t
         if not converged:
@@ -199,6 +201,7 @@ class GeneralizedAlpha(Integrator):
         n = problem.n
         self.matrix = np.zeros((n, n))
         self.pivots = np.zeros(n, dtype=np.int64)
+        self.extents = np.zeros((2, n), dtype=np.int64)
         self.matrix_valid = np.zeros(1, dtype=np.bool_)
         self.counters = np.zeros(4, dtype=np.int64)
         self.work = np.zeros((10, n))
@@ -209,7 +212,8 @@ class GeneralizedAlpha(Integrator):
         self.unconverged_times = []
         # consistent initial acceleration a_0 = M^-1 f(t0, q0, v0)
         if not solve_acceleration(problem.data, self.t, self.q, self.v,
-                                  self.a, self.work[5], self.work_mass, self.pivots):
+                                  self.a, self.work[5], self.work_mass, self.pivots,
+                                  self.extents):
             raise ValueError("singular mass matrix at the initial state")
         self.work[9] = self.a  # the first predictor is the initial acceleration
 
@@ -218,8 +222,8 @@ class GeneralizedAlpha(Integrator):
         status, taken, self.t = generalized_alpha_advance(
             p.data, n_steps, self.t, h, self.q, self.v, self.a,
             self.coefficients, self.newton, p.fd_step, p.scale, p.block_start, p.block_size,
-            self.mass_columns, self.matrix, self.pivots, self.matrix_valid, self.counters, self.work,
-            self.work_mass)
+            self.mass_columns, self.matrix, self.pivots, self.extents, self.matrix_valid,
+            self.counters, self.work, self.work_mass)
         return status, taken
 
     def _halved(self, h, depth):
