@@ -57,6 +57,16 @@ def writer_alive(identity: dict):
     return start is None or process_start(pid) in (None, start)
 
 
+def _write_rows(dataset, start, values):
+    """dataset[start:start + len(values)] = values, through HDF5's own selection: h5py's
+    slicing costs more than the write itself for the small blocks of a flush (about 200
+    datasets every flush)."""
+    values = np.ascontiguousarray(values, dtype=np.float64)
+    file_space = dataset.id.get_space()
+    file_space.select_hyperslab((start, *(0,) * (values.ndim - 1)), values.shape)
+    dataset.id.write(h5py.h5s.create_simple(values.shape), file_space, values)
+
+
 class ResultWriter:
     """Append output samples of a run to an HDF5 file.
 
@@ -156,33 +166,44 @@ class ResultWriter:
             self.file.flush()
             return
         times = np.concatenate([b[0] for b in self._buffer])
-        rows = np.concatenate([b[1] for b in self._buffer])  # (k, nw, 2, P, N_FIELDS)
-        rows = rows.reshape(len(times), -1, rows.shape[3], rows.shape[4])  # wheels 1L, 1R, ...
         start, stop = self.n, self.n + len(times)
+        # the kernel rows once by column and wheel (1L, 1R, ...): each dataset's block is then
+        # contiguous and written as it is, instead of copied out of the rows for every dataset
+        n_wheels, n_patches, n_columns = (len(self.wheel_names), *self._buffer[0][1].shape[3:])
+        columns = np.empty((n_columns, n_wheels, len(times), n_patches))
+        first = 0
+        for part in self._buffer:
+            k = len(part[0])
+            columns[:, :, first:first + k] = part[1].reshape(
+                k, n_wheels, n_patches, n_columns).transpose(3, 1, 0, 2)
+            first += k
         grow = self._grow
         for ds in grow.values():
-            ds.resize(stop, axis=0)
-        grow["time"][start:stop] = times
-        active = rows[:, :, :, patch_index("active")] != 0.0
+            ds.id.set_extent((stop, *ds.shape[1:]))
+        _write_rows(grow["time"], start, times)
+        active = columns[patch_index("active")] != 0.0
         for w, name in enumerate(self.wheel_names):
             for field in PATCH_FIELDS:
-                grow[f"wheels/{name}/{field}"][start:stop] = rows[:, w, :, patch_index(field)]
-            for field in TOTAL_FIELDS:
-                values = np.where(active[:, w], rows[:, w, :, patch_index(field)], 0.0)
-                grow[f"wheels/{name}/total/{field}"][start:stop] = values.sum(axis=1)
+                _write_rows(grow[f"wheels/{name}/{field}"], start, columns[patch_index(field), w])
+        for field in TOTAL_FIELDS:
+            totals = np.where(active, columns[patch_index(field)], 0.0).sum(axis=2)
+            for w, name in enumerate(self.wheel_names):
+                _write_rows(grow[f"wheels/{name}/total/{field}"], start, totals[w])
         if self.flexible:
             elastic = np.concatenate([b[4] for b in self._buffer])
             elastic = elastic.reshape(len(times), -1, elastic.shape[-1])
             for w, name in enumerate(self.wheel_names):
                 for field in ELASTIC_FIELDS:
-                    grow[f"wheels/{name}/elastic/{field}"][start:stop] = elastic[:, w,
-                                                                                 elastic_columns(field)]
+                    _write_rows(grow[f"wheels/{name}/elastic/{field}"], start,
+                                elastic[:, w, elastic_columns(field)])
         coordinates = np.concatenate([b[2] for b in self._buffer])
         if self.rail_coordinates is not None:
-            for name, columns in zip(self.wheel_names, self.rail_coordinates):
-                grow[f"wheels/{name}/rail/displacement_m"][start:stop] = coordinates[:, columns]
-        grow["bodies/coordinates"][start:stop] = coordinates
-        grow["bodies/velocities"][start:stop] = np.concatenate([b[3] for b in self._buffer])
+            for name, rail in zip(self.wheel_names, self.rail_coordinates):
+                _write_rows(grow[f"wheels/{name}/rail/displacement_m"], start,
+                            coordinates[:, rail])
+        _write_rows(grow["bodies/coordinates"], start, coordinates)
+        _write_rows(grow["bodies/velocities"], start,
+                    np.concatenate([b[3] for b in self._buffer]))
         self.n = stop
         self._buffer.clear()
         self.file.flush()
