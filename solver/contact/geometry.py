@@ -306,6 +306,28 @@ def set_frame(frame, centre, roll, yaw, rail_dy, rail_dz):
 
 
 @njit(cache=True, inline="always")
+def rail_interval(n_rows, y0, dy, y):
+    """Interval of a rail table (``n_rows`` rows from ``y0``, spacing ``dy``) at lateral
+    coordinate ``y``: (row k, fraction u of the interval, whether ``y`` lies on the table;
+    off it, the nearest interval, extended)."""
+    t = (y - y0) / dy
+    k = int(np.floor(t))
+    on_rail = 0 <= k < n_rows - 1
+    # clamped rather than branched: the caller selects by on_rail (``gap_to_rail``)
+    k = min(max(k, 0), n_rows - 2)
+    return k, t - k, on_rail
+
+
+@njit(cache=True, inline="always")
+def hermite_height(z0, z1, m0, m1, u):
+    """Cubic Hermite interpolation at fraction ``u`` between heights z0, z1 with the slopes
+    m0, m1 scaled to the interval."""
+    u2, u3 = u * u, u * u * u
+    return ((2 * u3 - 3 * u2 + 1) * z0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * z1
+            + (u3 - u2) * m1)
+
+
+@njit(cache=True, inline="always")
 def rail_height(rail, y0, dy, y):
     """Rail height and slope at track lateral coordinate ``y`` (cubic Hermite in the table).
 
@@ -324,17 +346,9 @@ def rail_height(rail, y0, dy, y):
         Height (m), slope dz/dy, and whether ``y`` lies on the table (off it, the height and
         slope are those of the nearest table interval, extended).
     """
-    t = (y - y0) / dy
-    k = int(np.floor(t))
-    on_rail = 0 <= k < rail.shape[0] - 1
-    # clamped rather than branched: the caller selects by on_rail (``gap_to_rail``)
-    k = min(max(k, 0), rail.shape[0] - 2)
-    u = t - k
-    z0, z1 = rail[k, R_Z], rail[k + 1, R_Z]
-    m0, m1 = rail[k, R_SLOPE] * dy, rail[k + 1, R_SLOPE] * dy
-    u2, u3 = u * u, u * u * u
-    z = ((2 * u3 - 3 * u2 + 1) * z0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * z1
-         + (u3 - u2) * m1)
+    k, u, on_rail = rail_interval(rail.shape[0], y0, dy, y)
+    z = hermite_height(rail[k, R_Z], rail[k + 1, R_Z], rail[k, R_SLOPE] * dy,
+                       rail[k + 1, R_SLOPE] * dy, u)
     slope = (1.0 - u) * rail[k, R_SLOPE] + u * rail[k + 1, R_SLOPE]
     return z, slope, on_rail
 
@@ -432,12 +446,46 @@ def gap_to_rail(py, pz, nz, frame, rail, rail_y0, rail_dy):
     """Gap (m) along the normal of a wheel point at (py, pz) with normal height nz above the
     displaced rail; +1.0 off the rail table or where the normal does not point up."""
     zr, _, on_rail = rail_height(rail, rail_y0, rail_dy, py - frame[FR_RAIL_DY])
+    return normal_gap(pz, nz, zr, frame, on_rail)
+
+
+@njit(cache=True, inline="always")
+def normal_gap(pz, nz, zr, frame, on_rail):
+    """Gap (m) along the normal of a wheel point at height ``pz`` with normal height ``nz``
+    above the rail height ``zr`` (before the rail's vertical displacement); +1.0 off the rail
+    table or where the normal does not point up (``gap_to_rail``)."""
     gap = (pz - zr - frame[FR_RAIL_DZ]) * nz
     return gap if on_rail and nz > 0.0 else 1.0
 
 
+# Samples ``rail_gaps`` takes at most at once.
+RAIL_GAPS_BLOCK = 32
+
+
+@njit(cache=True, inline="always")
+def rail_gaps(py, pz, nz, m, frame, rail, rail_y0, rail_dy, gaps, offset):
+    """``gap_to_rail`` of the first ``m`` (<= RAIL_GAPS_BLOCK) wheel points (py, pz, nz) into
+    gaps[offset:offset + m], in parts that run in SIMD lanes: the rail intervals, then the
+    rail's rows read one by one, then the heights and gaps. The same operations as
+    ``gap_to_rail`` for each point."""
+    row, u, on = scratch(RAIL_GAPS_BLOCK), scratch(RAIL_GAPS_BLOCK), scratch(RAIL_GAPS_BLOCK)
+    z0, z1, m0, m1 = (scratch(RAIL_GAPS_BLOCK), scratch(RAIL_GAPS_BLOCK),
+                      scratch(RAIL_GAPS_BLOCK), scratch(RAIL_GAPS_BLOCK))
+    n_rail = rail.shape[0]
+    for j in range(m):
+        k, u[j], on_rail = rail_interval(n_rail, rail_y0, rail_dy, py[j] - frame[FR_RAIL_DY])
+        row[j], on[j] = k, 1.0 if on_rail else 0.0
+    for j in range(m):
+        k = int(row[j])
+        z0[j], z1[j] = rail[k, R_Z], rail[k + 1, R_Z]
+        m0[j], m1[j] = rail[k, R_SLOPE] * rail_dy, rail[k + 1, R_SLOPE] * rail_dy
+    for j in range(m):
+        zr = hermite_height(z0[j], z1[j], m0[j], m1[j], u[j])
+        gaps[offset + j] = normal_gap(pz[j], nz[j], zr, frame, on[j] != 0.0)
+
+
 # Samples the coarse scan takes per block (``coarse_gaps``).
-COARSE_BLOCK = 32
+COARSE_BLOCK = RAIL_GAPS_BLOCK
 
 
 @njit(cache=True, fastmath=True, _nrt=False)
@@ -447,7 +495,7 @@ def coarse_gaps(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_
     the coarse scan of ``search_wheel``, the gaps of ``candidate_point`` at whole samples.
 
     In blocks: the samples' rows are copied out of the table, their points computed in SIMD
-    lanes (``wheel_point``), then looked up on the rail one by one (``gap_to_rail``).
+    lanes (``wheel_point``), then their gaps to the rail (``rail_gaps``).
     """
     r, g, inv = scratch(COARSE_BLOCK), scratch(COARSE_BLOCK), scratch(COARSE_BLOCK)
     axle_y, py, pz, nz = (scratch(COARSE_BLOCK), scratch(COARSE_BLOCK), scratch(COARSE_BLOCK),
@@ -460,8 +508,7 @@ def coarse_gaps(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_
             axle_y[j] = wheel_y0 + float(k) * wheel_dy - centre_y
         for j in range(m):
             _, py[j], pz[j], _, nz[j] = wheel_point(r[j], g[j], inv[j], axle_y[j], frame)
-        for j in range(m):
-            coarse[first + j] = gap_to_rail(py[j], pz[j], nz[j], frame, rail, rail_y0, rail_dy)
+        rail_gaps(py, pz, nz, m, frame, rail, rail_y0, rail_dy, coarse, first)
 
 
 # Columns of a patch row found by ``search_wheel``: P_KF sample index of the gap minimum,
@@ -605,11 +652,11 @@ def lateral_curvature_fit(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail
     out = candidate_point(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail_y0, rail_dy, kf)
     py0, pz0 = out[2], out[3]
     n_max = wheel.shape[0] - 1.0
-    # the samples' candidate points (``candidate_point``) computed side by side, independent
-    # of each other, then their gaps summed in order
+    # the samples' candidate points (``candidate_point``) and their gaps computed side by side,
+    # independent of each other, then summed in order
     ks, r, slope, inv, axle_y = (scratch(N_FIT), scratch(N_FIT), scratch(N_FIT), scratch(N_FIT),
                                  scratch(N_FIT))
-    py, pz, nz = scratch(N_FIT), scratch(N_FIT), scratch(N_FIT)
+    py, pz, nz, gaps = scratch(N_FIT), scratch(N_FIT), scratch(N_FIT), scratch(N_FIT)
     for j in range(N_FIT):
         k = kf - left + (left + right) * j / (N_FIT - 1)
         ks[j] = k
@@ -618,6 +665,7 @@ def lateral_curvature_fit(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail
         axle_y[j] = wheel_y0 + k * wheel_dy - centre_y
     for j in range(N_FIT):
         _, py[j], pz[j], _, nz[j] = wheel_point(r[j], slope[j], inv[j], axle_y[j], frame)
+    rail_gaps(py, pz, nz, N_FIT, frame, rail, rail_y0, rail_dy, gaps, 0)
     # normal equations of g = c0 + c1 s + c2 s^2
     s0 = s1 = s2 = s3 = s4 = g0 = g1 = g2 = 0.0
     for j in range(N_FIT):
@@ -625,7 +673,7 @@ def lateral_curvature_fit(wheel, wheel_y0, wheel_dy, centre_y, frame, rail, rail
         if k < 0.0 or k > n_max:
             continue
         s = _lateral_distance(py[j] - py0, pz[j] - pz0, k - kf)
-        gap = gap_to_rail(py[j], pz[j], nz[j], frame, rail, rail_y0, rail_dy)
+        gap = gaps[j]
         s0 += 1.0
         s1 += s
         s2 += s * s
