@@ -3,14 +3,18 @@
 Prints the real-time factor of `solve run` (seconds per simulated second, CPU time of this
 process: the machine is shared) at the case's own step and output rate (the preset car's
 1.25e-4 s is the step it needs, see below; ``--case`` runs another case file as shipped, for
-example cases/paper/case1-3.toml at its 1e-4 s and 2000 Hz; ``--dt`` overrides the step): the whole
+example cases/paper/case1-3.toml at its 1.25e-4 s and 2000 Hz; ``--dt`` overrides the step): the whole
 run loop of solver.dynamics.run.execute, with the contact recorded at each output sample and
 the results written to a temporary HDF5 file, after a 0.01 s run that loads the compiled code;
 what a run costs once (creating and closing the results file) is taken out by subtracting a
-0.1 s run of the same case; each run is the best of 3. Halving the step from
+0.1 s run of the same case. Each run is repeated 3 times; each stretch of steps between
+output collections (one call of the integrator) counts with its least CPU time over the
+repeats, and the rest of the run (the output written, the file) with its least, so that a
+burst of load on the machine spoils one stretch of one repeat, not the figure. Halving the
+step from
 there (benchmarks/step.py, 1 s) changes no wheel's vertical or lateral force maximum or
-dynamic RMS (about the mean) by 1 % (0.56 %, 0.80 %, 0.23 %); from 5e-4 and 2.5e-4 it does
-(up to 4.4 % and 3.1 %). The error is second order in the step and lies in the 150-250 Hz
+dynamic RMS (about the mean) by 1 % (at most 0.43 %); from 5e-4 and 2.5e-4 it does (up to
+4.3 % and 1.8 %; docs/benchmarks.md has the paper's cases too). The error is second order in the step and lies in the 150-250 Hz
 band: the wheelsets bounce on the Hertz springs of the rigid rails at 191 Hz, 10 steps a
 period at 5e-4 s, and generalized-alpha's period error and damping grow as (omega dt)^2. No
 wheel lifts off and every step converges at each of these steps. Then where the time goes:
@@ -70,8 +74,8 @@ ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "examples" / "crh380a_spectrum.toml"
 #: The short run whose cost is subtracted (s).
 START_S = 0.1
-#: Each run is timed this many times, the least CPU time counts (the machine is shared, and
-#: the garbage collector and the file system add up to 0.1 s at random).
+#: Each run is timed this many times, the least CPU time of each stretch of steps counts (the
+#: machine is shared, and the garbage collector and the file system add up to 0.1 s at random).
 REPEATS = 3
 MESHES = ROOT / "meshes"
 #: Real-time factors aimed at (one core of the 2-core benchmark machine, docs/benchmarks-speed.md).
@@ -124,6 +128,23 @@ def _cpu(fn, *args):
     return time.process_time() - start
 
 
+def timed_execute(prepared, path):
+    """Run ``prepared`` into ``path``; returns (CPU s of each call of the integrator's advance,
+    in order, CPU s of the rest of the run)."""
+    advance = prepared.integrator.advance
+    stretches = []
+
+    def timed_advance(n_steps):
+        start = time.process_time()
+        outcome = advance(n_steps)
+        stretches.append(time.process_time() - start)
+        return outcome
+
+    prepared.integrator.advance = timed_advance
+    total = _cpu(execute, prepared, path)
+    return np.array(stretches), total - sum(stretches)
+
+
 def measure(case, duration_s, dt_s=None, overrides=()):
     """Run the case file ``case`` at its own step (or ``dt_s``); returns the JSON-safe result
     dict."""
@@ -134,12 +155,17 @@ def measure(case, duration_s, dt_s=None, overrides=()):
         return prepare_run(loaded.value)
 
     def best_of_repeats(duration):
-        """(least CPU time of REPEATS runs of ``duration``, the last run's PreparedRun)."""
-        times = []
+        """(CPU time of a run of ``duration``, each stretch of steps and the rest at their
+        least over REPEATS runs; the last run's PreparedRun)."""
+        stretches, rests = [], []
         for _ in range(REPEATS):
             prepared = prepared_case(duration)
-            times.append(_cpu(execute, prepared, Path(folder) / "run.h5"))
-        return min(times), prepared
+            each, rest = timed_execute(prepared, Path(folder) / "run.h5")
+            stretches.append(each)
+            rests.append(rest)
+        # the runs are deterministic, so their stretches are the same steps in every repeat
+        assert len({len(each) for each in stretches}) == 1, "the repeats took other stretches"
+        return float(np.min(stretches, axis=0).sum()) + min(rests), prepared
 
     with tempfile.TemporaryDirectory() as folder:
         # a short run first compiles (or loads from the cache) everything outside the timing
