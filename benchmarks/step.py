@@ -32,10 +32,8 @@ from solver.case import load_case
 from solver.dynamics.case import RunCase
 from solver.dynamics.run import execute, prepare_run
 from solver.results.reader import read_results
-from flexwheelset.errors import InputError
-from vehicle import build_reference_body, same_body
+from _cases import CASE, add_case_arguments, build_reference_body, checked_case, same_body
 
-CASE = Path(__file__).resolve().parents[1] / "cases" / "examples" / "crh380a_spectrum.toml"
 #: (results total, name in the output, statistic)
 MEASURES = (("vertical_force_n", "vertical_rms", lambda s: np.std(s)),
             ("vertical_force_n", "vertical_max", np.max),
@@ -84,24 +82,16 @@ def compare(steps, duration_s, case=CASE, overrides=()):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--case", type=Path, default=CASE,
-                        help="case file (default: the preset car, "
-                             "cases/examples/crh380a_spectrum.toml)")
-    parser.add_argument("--model", choices=("rigid", "flexible"), default="rigid",
-                        help="wheelset model (rigid: the case's own)")
-    parser.add_argument("--body", type=Path,
-                        help="body file of the flexible wheelset (default: built from meshes/)")
+    add_case_arguments(parser, "case file (default: the preset car, "
+                               "cases/examples/crh380a_spectrum.toml)",
+                       "wheelset model (rigid: the case's own)")
     parser.add_argument("--duration", type=float, default=1.0, help="simulated time, s")
     parser.add_argument("--dt", default="5e-4,2.5e-4,1.25e-4,6.25e-5",
                         help="steps to compare, s, comma-separated (the finest is the reference)")
     parser.add_argument("--json", action="store_true", help="print JSON")
     args = parser.parse_args()
     steps = sorted((float(x) for x in args.dt.split(",")), reverse=True)
-    case = args.case.resolve()
-    try:
-        load_case(case, RunCase, [])
-    except InputError as error:
-        parser.error(str(error))
+    case = checked_case(parser, args.case)
     with tempfile.TemporaryDirectory() as folder:
         overrides = []
         if args.model == "flexible":

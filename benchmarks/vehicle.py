@@ -58,10 +58,9 @@ runtime.configure()  # the compiled-kernel cache and reference counts, before nu
 import numpy as np
 from numba import njit
 
+from _cases import (CASE, ROOT, add_case_arguments, build_reference_body, checked_case,
+                    same_body)
 from _previous import previous_figures
-from flexwheelset.body import read_body, write_body
-from fe2modal.convert import ConvertOptions, build_body
-from flexwheelset.errors import InputError
 from solver._numba_runtime import plain_reference_counts
 from solver.case import load_case
 from solver.dynamics.case import RunCase
@@ -70,14 +69,11 @@ from solver.dynamics.integrators.common import (PART_ALL, force_jacobian, lu_fac
 from solver.dynamics.run import execute, prepare_run
 from solver.dynamics.system import evaluate_system
 
-ROOT = Path(__file__).resolve().parents[1]
-CASE = ROOT / "cases" / "examples" / "crh380a_spectrum.toml"
 #: The short run whose cost is subtracted (s).
 START_S = 0.1
 #: Each run is timed this many times, the least CPU time of each stretch of steps counts (the
 #: machine is shared, and the garbage collector and the file system add up to 0.1 s at random).
 REPEATS = 3
-MESHES = ROOT / "meshes"
 #: Real-time factors aimed at (one core of the 2-core benchmark machine, docs/benchmarks-speed.md).
 TARGETS = {"rigid_real_time_factor": 0.25, "flexible_real_time_factor": 0.35,
            "flexible_over_rigid": 1.3}
@@ -220,13 +216,6 @@ def measure(case, duration_s, dt_s=None, overrides=()):
             "split": split}
 
 
-def same_body(body):
-    """Case options that give the wheelsets the nominal rolling radius, mass and inertia of
-    the body file ``body`` (for both models, so that runs differ only in the model)."""
-    return [f"vehicle.wheel_radius_m={read_body(body).nominal_radius!r}",
-            f"wheelset.body={Path(body).resolve()}"]
-
-
 def measure_flexible(case, duration_s, dt_s, body):
     """Run the case rigid, then with the flexible wheelset of the body file ``body``,
     both with its nominal rolling radius, mass and inertia; returns the flexible result with
@@ -250,28 +239,15 @@ def spread(results):
     return [min(factors), max(factors)]
 
 
-def build_reference_body(folder):
-    """The body file of the reference wheelset of meshes/ in ``folder``, built as
-    `fe2modal convert meshes/wheelset.inp meshes/wheelset.modes.h5` with its defaults does."""
-    path = Path(folder) / "wheelset.body.h5"
-    write_body(path, build_body(MESHES / "wheelset.inp", MESHES / "wheelset.modes.h5",
-                                ConvertOptions()))
-    return path
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--case", type=Path, default=CASE,
-                        help="case file to run as shipped (default: the preset car, "
-                             "cases/examples/crh380a_spectrum.toml)")
+    add_case_arguments(parser, "case file to run as shipped (default: the preset car, "
+                               "cases/examples/crh380a_spectrum.toml)",
+                       "wheelset model (flexible: also runs the rigid one to compare)")
     parser.add_argument("--duration", type=float, default=1.0, help="simulated time, s")
     parser.add_argument("--dt", type=float,
                         help="time step, s (default: the case's own; the preset car's 1.25e-4 "
                              "is the step it needs, see above)")
-    parser.add_argument("--model", choices=("rigid", "flexible"), default="rigid",
-                        help="wheelset model (flexible: also runs the rigid one to compare)")
-    parser.add_argument("--body", type=Path,
-                        help="body file of the flexible wheelset (default: built from meshes/)")
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.add_argument("--compare", metavar="REV",
                         help="also run git revision REV's benchmark with the same options")
@@ -280,11 +256,7 @@ def main():
     args = parser.parse_args()
     if args.rounds < 1:
         parser.error(f"--rounds must be at least 1, got {args.rounds}")
-    case = args.case.resolve()
-    try:
-        load_case(case, RunCase, [])
-    except InputError as error:
-        parser.error(str(error))
+    case = checked_case(parser, args.case)
     # the preset car's options are those every earlier version takes
     options = ["--duration", str(args.duration), "--model", args.model]
     if args.dt is not None:
