@@ -3,28 +3,26 @@
 Prints the real-time factor of `solve run` (seconds per simulated second, CPU time of this
 process: the machine is shared) at the case's own step and output rate (the preset car's
 1.25e-4 s is the step it needs, see below; ``--case`` runs another case file as shipped, for
-example cases/paper/case1-3.toml at its 1.25e-4 s and 2000 Hz; ``--dt`` overrides the step): the whole
-run loop of solver.dynamics.run.execute, with the contact recorded at each output sample and
-the results written to a temporary HDF5 file, after a 0.01 s run that loads the compiled code;
-what a run costs once (creating and closing the results file) is taken out by subtracting a
-0.1 s run of the same case. Each run is repeated 3 times; each stretch of steps between
-output collections (one call of the integrator) counts with its least CPU time over the
-repeats, and the rest of the run (the output written, the file) with its least, so that a
-burst of load on the machine spoils one stretch of one repeat, not the figure. Halving the
-step from
-there (benchmarks/step.py, 1 s) changes no wheel's vertical or lateral force maximum or
-dynamic RMS (about the mean) by 1 % (at most 0.43 %); from 5e-4 and 2.5e-4 it does (up to
-4.3 % and 1.8 %; docs/benchmarks.md has the paper's cases too). The error is second order in the step and lies in the 150-250 Hz
-band: the wheelsets bounce on the Hertz springs of the rigid rails at 191 Hz, 10 steps a
-period at 5e-4 s, and generalized-alpha's period error and damping grow as (omega dt)^2. No
-wheel lifts off and every step converges at each of these steps. Then where the time goes:
-contact (kernel
-evaluations of all wheelsets at each Newton iteration), Jacobian
-(finite-difference rebuilds, eqs. 26-27, their contact calls included), linear solve (LU
-factorisations and back substitutions) and the rest (suspension, inertia, bookkeeping, the
-output). The
-split multiplies the counts of the run by unit costs timed in compiled loops at the final
-state, so it is an estimate; "other_s" is what the run took beyond them.
+example cases/paper/case1-3.toml at its 1.25e-4 s and 2000 Hz; ``--dt`` overrides the step):
+the whole run loop of solver.dynamics.run.execute, with the contact recorded at each output
+sample and the results written to a temporary HDF5 file, after a 0.01 s run that loads the
+compiled code; what a run costs once (creating and closing the results file) is taken out by
+subtracting a 0.1 s run of the same case. Each run is repeated 3 times; each stretch of steps
+between output collections (one call of the integrator) counts with its least CPU time over
+the repeats, and the rest of the run (the output written, the file) with its least, so that
+a burst of load on the machine spoils one stretch of one repeat, not the figure. Halving the
+step from there (benchmarks/step.py, 1 s) changes no wheel's vertical or lateral force
+maximum or dynamic RMS (about the mean) by 1 % (at most 0.43 %); from 5e-4 and 2.5e-4 it does
+(up to 4.3 % and 1.8 %; docs/benchmarks.md has the paper's cases too). The error is second
+order in the step and lies in the 150-250 Hz band: the wheelsets bounce on the Hertz springs
+of the rigid rails at 191 Hz, 10 steps a period at 5e-4 s, and generalized-alpha's period
+error and damping grow as (omega dt)^2. No wheel lifts off and every step converges at each
+of these steps. Then where the time goes: contact (kernel evaluations of all wheelsets at
+each Newton iteration), Jacobian (finite-difference rebuilds, eqs. 26-27, their contact calls
+included), linear solve (LU factorisations and back substitutions) and the rest (suspension,
+inertia, bookkeeping, the output). The split multiplies the counts of the run by unit costs
+timed in compiled loops at the final state, so it is an estimate; "other_s" is what the run
+took beyond them.
 
 With ``--model flexible`` the case runs twice back to back in this process, rigid and then
 with the flexible wheelset of ``--body`` (default: the reference wheelset of meshes/, reduced
